@@ -1,5 +1,5 @@
 // tell latency: one batch of b = 10 answers at round t (V_t updated ten times, eq. (5) solved
-// once, warm-started). Each iteration restores the learner at round t first, so every batch is
+// once, warm-started, over the newest 2·N(γ) answers and the Taylor model of the older ones). Each iteration restores the learner at round t first, so every batch is
 // timed at the same t; `restore` times that copy alone. With --dpb_export=DIR it instead writes
 // each problem (history, V, θ̂, the batch) and dpb's θ̂ after the batch for bench/reference.
 #include "npy.hpp"
@@ -8,6 +8,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <iostream>
 #include <random>
@@ -108,6 +109,14 @@ void export_problem(const std::filesystem::path& dir, const std::string& name, D
   dpb_bench::save_npy(out / "lambda.npy", p.learner.options().lambda);
   dpb_bench::save_npy(out / "S.npy", p.learner.options().S);
   dpb_bench::save_npy(out / "horizon.npy", double(p.learner.discount().horizon()));
+  // The answers eq. (5) sums one by one and the Taylor model of the older ones (zero when none).
+  const double window = double(p.learner.exact_answers());
+  const auto& model = p.learner.modelled_answers();
+  dpb_bench::save_npy(out / "exact_answers.npy", window);
+  dpb_bench::save_npy(out / "modelled.npy", std::max(0.0, double(h.size()) - window));
+  dpb_bench::save_npy(out / "model_b.npy", model.empty() ? Eigen::VectorXd::Zero(d).eval() : model.b);
+  dpb_bench::save_npy(out / "model_Q.npy", model.empty() ? Eigen::MatrixXd::Zero(d, d).eval() : model.Q);
+  dpb_bench::save_npy(out / "model_scale.npy", model.empty() ? 0.0 : model.scale);
   dpb_bench::save_npy(out / "theta_after.npy", after.theta_hat());
   dpb_bench::save_npy(out / "multiplier_after.npy", after.multiplier());
   dpb_bench::save_npy(out / "V_after.npy", after.design());

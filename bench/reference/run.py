@@ -31,7 +31,8 @@ def ask_inputs(p):
 
 def tell_inputs(p):
     return (p["V"], p["X"], p["R"], p["theta"], p["batch_X"], p["batch_R"], float(p["gamma"][0]),
-            float(p["lambda"][0]), float(p["S"][0]), float(p["horizon"][0]))
+            float(p["lambda"][0]), float(p["S"][0]), float(p["horizon"][0]), float(p["exact_answers"][0]),
+            float(p["modelled"][0]), p["model_b"], p["model_Q"], float(p["model_scale"][0]))
 
 
 def check_ask(name, p):

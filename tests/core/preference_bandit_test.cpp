@@ -166,10 +166,12 @@ TEST_CASE("bandit: a saved and loaded learner continues bit-identically", "[core
   const dpb::bandit_options options{.lambda = 1.0, .delta = 0.1, .S = 1.0, .D = 3.0, .c_mu = 0.05};
   resampling a(dpb::resampled_pool(phi, 100, 11), dpb::geometric_discount{0.9}, {}, options);
   std::mt19937_64 user_a{5};
-  for (int t = 0; t < 8; ++t) {
+  for (int t = 0; t < 30; ++t) {  // 120 answers: past the 2·N(0.9) = 48 summed one by one
     const auto qs = a.ask(4);
     a.tell(qs, answer(qs, theta_star, user_a));
   }
+  REQUIRE(a.exact_answers() == 48);
+  REQUIRE_FALSE(a.modelled_answers().empty());
   std::stringstream state;
   a.save(state);
   resampling b(dpb::resampled_pool(phi, 100, 999), dpb::geometric_discount{0.9}, {}, options);  // other pool seed
@@ -210,7 +212,9 @@ TEST_CASE("bandit: truncated, corrupt, other-version and foreign states are reje
   CHECK_THROWS_AS(load(corrupt), dpb::format_error);
   // Another version, with a valid checksum: rewrite the header and re-sign the body.
   std::string body = text.substr(0, text.rfind("checksum "));
-  body.replace(0, std::string("dpb-state 1").size(), "dpb-state 9");
+  const std::string header = "dpb-state " + std::to_string(dpb::io::state_version);
+  REQUIRE(body.rfind(header, 0) == 0);
+  body.replace(0, header.size(), "dpb-state 9");
   char sum[32];
   std::snprintf(sum, sizeof sum, "%016llx", static_cast<unsigned long long>(dpb::io::detail::fnv1a(body)));
   CHECK_THROWS_WITH(load(body + "checksum " + sum + "\nend\n"), Catch::Contains("version 9"));
@@ -231,6 +235,14 @@ TEST_CASE("bandit: invalid arguments are rejected with the argument's name and v
   CHECK_THROWS_WITH(make({.D = -2.0}), Catch::Contains("D = -2"));
   CHECK_THROWS_WITH(make({.c_mu = std::nan("")}), Catch::Contains("c_mu = nan"));
   CHECK_THROWS_AS(make({.lambda = std::numeric_limits<double>::infinity()}), std::invalid_argument);
+  CHECK_THROWS_WITH(make({.exact_answers = 0}), Catch::Contains("exact_answers = 0 must be >= 1"));
+  CHECK_THROWS_WITH((dpb::preference_bandit<dpb::logistic_link, dpb::no_discount>(
+                        dpb::pair_pool::halves(phi), {}, {}, {.exact_answers = 100})),
+                    Catch::Contains("exact_answers = 100 needs a discount with decay < 1"));
+  CHECK(make({}).exact_answers() == 922);  // 2·N(0.99) = 2·461
+  CHECK(make({.exact_answers = 10}).exact_answers() == 10);
+  CHECK(dpb::preference_bandit<dpb::logistic_link, dpb::no_discount>(dpb::pair_pool::halves(phi)).exact_answers() ==
+        std::size_t(std::numeric_limits<Eigen::Index>::max()));
 
   auto bandit = make({});
   CHECK_THROWS_WITH(bandit.ask(0), Catch::Contains("b = 0 must be in [1, K = 10]"));
@@ -283,4 +295,89 @@ TEST_CASE("bandit: user-written policies plug in", "[core][bandit]") {
   CHECK((bandit.design() - window.design()).norm() <= 1e-9 * window.design().norm());
   CHECK(bandit.alpha() == Approx(std::sqrt(std::log(202.0))));
   CHECK(bandit.theta_hat().normalized().dot(theta_star) > 0.5);
+}
+
+namespace {
+/// sup |μ̈| of the logistic link: μ̈ = μ(1 − μ)(1 − 2μ) peaks at μ = (3 ± √3)/6, where it is √3/18.
+constexpr double logistic_curvature_bound = 0.0962250448649376;  // √3 / 18
+}  // namespace
+
+TEST_CASE("bandit: modelling the answers older than exact_answers moves theta_hat by less than its bound",
+          "[core][bandit][property]") {
+  // θ̃ (the bandit: answers older than W through their Taylor model at the θ̂ they aged out at)
+  // against θ̂, eq. (5) solved over every answer of the history. Both objectives are λ-strongly
+  // convex on the ball, so ‖θ̃ − θ̂‖ ≤ ‖e‖/λ with e the model's gradient error at θ̂, and
+  // ‖e‖ ≤ ½ sup|μ̈| Σ_modelled w_s (X_sᵀ(θ̂ − θ_s))² ‖X_s‖ ≤ 2 S² sup|μ̈| Σ_modelled w_s ‖X_s‖³
+  // (docs/theory.md); plus the two solves' stopping tolerance, 10⁻¹³(1 + Σ w‖X‖)/λ each.
+  // θ* flips sign every 60 rounds, so θ̂ travels across the ball and the model is taken far from
+  // where it is used. Every round of 40 seeded runs per γ is checked; T stays below the horizon,
+  // so the history holds every answer.
+  using bandit_type = dpb::preference_bandit<dpb::logistic_link, dpb::geometric_discount, dpb::theorem1_radius,
+                                             dpb::fixed_pool>;
+  const double lambda = 1.0, S = 1.0;
+  double worst_ratio = 0.0, worst_error = 0.0;
+  std::size_t checked = 0;
+  for (const double gamma : {0.9, 0.95}) {
+    for (int run = 0; run < 40; ++run) {
+      std::mt19937_64 rng{Catch::rngSeed() + 100 + std::uint64_t(run) + (gamma == 0.9 ? 0u : 1000u)};
+      Eigen::MatrixXd pool(4, 200);
+      for (Eigen::Index j = 0; j < pool.cols(); ++j) pool.col(j) = 1.5 * random_unit(rng, 4);
+      Eigen::VectorXd theta_star = random_unit(rng, 4);
+      const dpb::bandit_options options{.lambda = lambda, .delta = 0.1, .S = S, .D = 1.5, .c_mu = 0.05};
+      bandit_type bandit(dpb::fixed_pool(pool), dpb::geometric_discount{gamma}, {}, options);
+      const dpb::discounted_mle<dpb::logistic_link> exact({}, lambda, S);
+      const auto horizon = bandit.discount().horizon();
+      const auto window = Eigen::Index(bandit.exact_answers());
+      for (int batch = 0; 5 * std::size_t(batch + 1) < horizon && batch < 60; ++batch) {
+        if (batch % 12 == 11) theta_star = -theta_star;
+        const auto qs = bandit.ask(5);
+        bandit.tell(qs, answer(qs, theta_star, rng));
+        const auto& h = bandit.history();
+        const Eigen::Index n = h.size();
+        Eigen::VectorXd w(n);
+        for (Eigen::Index s = 0; s < n; ++s) w(s) = std::pow(gamma, double(n - 1 - s));
+        const dpb::mle_result full = exact.solve(h.queries(), h.labels(), w, bandit.theta_hat());
+        double cubes = 0.0, scale = 1.0;
+        for (Eigen::Index s = 0; s < n; ++s) {
+          const double norm = h.queries().col(s).norm();
+          if (s < n - window) cubes += w(s) * norm * norm * norm;
+          scale += w(s) * norm;
+        }
+        const double bound = 2.0 * S * S * logistic_curvature_bound * cubes / lambda + 2.0 * 1e-13 * scale / lambda;
+        const double error = (bandit.theta_hat() - full.theta).norm();
+        INFO("gamma " << gamma << ", run " << run << ", round " << bandit.round() << ": |theta~ - theta^| = " << error
+                      << ", bound " << bound);
+        REQUIRE(error <= bound);
+        if (n > window) {
+          worst_ratio = std::max(worst_ratio, error / bound);
+          worst_error = std::max(worst_error, error);
+          ++checked;
+        }
+      }
+    }
+  }
+  REQUIRE(checked > 1000);  // the model was in use in most rounds
+  WARN("rounds with modelled answers: " << checked << ", largest |theta~ - theta^| " << worst_error
+                                        << ", largest error / bound " << worst_ratio);
+}
+
+TEST_CASE("bandit: with exact_answers at the horizon theta_hat is eq. (5) over the whole history", "[core][bandit]") {
+  std::mt19937_64 rng{Catch::rngSeed() + 6};
+  const Eigen::MatrixXd phi = sphere_features(rng, 400);
+  const Eigen::VectorXd theta_star = random_unit(rng, 4);
+  const dpb::geometric_discount discount{0.9};
+  dpb::preference_bandit<dpb::logistic_link, dpb::geometric_discount> bandit(
+      dpb::pair_pool::halves(phi), discount, {}, {.lambda = 1.0, .S = 1.0, .exact_answers = discount.horizon()});
+  for (int t = 0; t < 100; ++t) {  // 500 answers, beyond the horizon of 350
+    const auto qs = bandit.ask(5);
+    bandit.tell(qs, answer(qs, theta_star, rng));
+  }
+  CHECK(bandit.modelled_answers().empty());
+  const auto& h = bandit.history();
+  REQUIRE(std::size_t(h.size()) == discount.horizon());
+  Eigen::VectorXd w(h.size());
+  for (Eigen::Index s = 0; s < h.size(); ++s) w(s) = std::pow(0.9, double(h.size() - 1 - s));
+  const auto full = dpb::discounted_mle<dpb::logistic_link>({}, 1.0, 1.0).solve(h.queries(), h.labels(), w,
+                                                                                Eigen::VectorXd::Zero(4));
+  CHECK((bandit.theta_hat() - full.theta).norm() <= 1e-10);
 }

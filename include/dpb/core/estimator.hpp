@@ -27,6 +27,20 @@ struct mle_result {
   bool on_boundary = false; ///< ‖θ̂‖ = S with ν > 0
 };
 
+/// A convex quadratic bᵀθ + ½ θᵀQθ added to eq. (5): the second-order model of observations
+/// that are no longer summed one by one (see `preference_bandit`'s `bandit_options::exact_answers`).
+/// Q is symmetric positive semi-definite; `scale` is their Σ_s w_s ‖X_s‖, which enters the
+/// stopping test as the observations themselves would.
+struct quadratic_term {
+  Eigen::VectorXd b;  ///< linear coefficient (d)
+  Eigen::MatrixXd Q;  ///< Hessian (d×d)
+  double scale = 0.0;
+
+  /// The zero term in dimension d.
+  static quadratic_term zero(Eigen::Index d) { return {Eigen::VectorXd::Zero(d), Eigen::MatrixXd::Zero(d, d), 0.0}; }
+  bool empty() const noexcept { return b.size() == 0; }
+};
+
 /// Eq. (5): θ̂ = argmin_{‖θ‖₂ ≤ S} Σ_s w_s [m(X_sᵀθ) − R_s X_sᵀθ] + (λ/2)‖θ‖²,
 /// with m the link's potential and w_s the discount weights.
 ///
@@ -88,18 +102,20 @@ class discounted_mle {
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen;
   };
 
-  /// One pass over the observations at θ into `ws`, as a solve that returned θ would leave it.
+  /// One pass over the observations at θ into `ws`, as a solve that returned θ would leave it
+  /// (with `tail` added to eq. (5) when it is not empty).
   template <class X, class R, class W>
-  void evaluate(const X& x, const R& r, const W& w, const Eigen::VectorXd& theta, workspace& ws) const {
-    evaluate(x, r, w, theta, ws.here);
+  void evaluate(const X& x, const R& r, const W& w, const Eigen::VectorXd& theta, workspace& ws,
+                const quadratic_term& tail = {}) const {
+    evaluate(x, r, w, theta, ws.here, tail);
   }
 
-  /// The Hessian of eq. (5), X diag(w_s μ̇(X_sᵀθ)) Xᵀ + λI, at the point of the last pass in `ws`.
+  /// The Hessian of eq. (5), X diag(w_s μ̇(X_sᵀθ)) Xᵀ + λI (+ Q of `tail`), at the point of the
+  /// last pass in `ws`.
   template <class X>
-  Eigen::MatrixXd hessian(const X& x, workspace& ws) const {
+  Eigen::MatrixXd hessian(const X& x, workspace& ws, const quadratic_term& tail = {}) const {
     Eigen::MatrixXd h;
-    weighted_gram(x, ws.here.h, ws.weighted, h);
-    h.diagonal().array() += lambda_;
+    full_hessian(x, ws.here, ws.weighted, tail, h);
     return h;
   }
 
@@ -123,11 +139,15 @@ class discounted_mle {
     return solve(x, r, w, start, scratch);
   }
 
-  /// The same with the caller's scratch.
+  /// The same with the caller's scratch, and `tail` (when not empty) added to eq. (5).
   template <class X, class R, class W>
-  mle_result solve(const X& x, const R& r, const W& w, const Eigen::VectorXd& start, workspace& ws) const {
+  mle_result solve(const X& x, const R& r, const W& w, const Eigen::VectorXd& start, workspace& ws,
+                   const quadratic_term& tail = {}) const {
     const Eigen::Index d = start.size();
-    const double scale = 1.0 + weighted_norms(x, w, ws.norms);
+    if (!tail.empty() && (tail.b.size() != d || tail.Q.rows() != d || tail.Q.cols() != d))
+      detail::fail("dpb::discounted_mle::solve", "the quadratic term is ", tail.b.size(), " + ", tail.Q.rows(), "x",
+                   tail.Q.cols(), " but d = ", d);
+    const double scale = 1.0 + weighted_norms(x, w, ws.norms) + (tail.empty() ? 0.0 : tail.scale);
     const double tolerance = tolerance_ * scale;
     mle_result out;
     out.theta = start;
@@ -137,7 +157,7 @@ class discounted_mle {
     auto& target = ws.target;
     auto& hessian = ws.hessian;
     hessian.resize(d, d);
-    evaluate(x, r, w, out.theta, here);
+    evaluate(x, r, w, out.theta, here, tail);
     double best = here.residual;
     for (int step = 0; step < 200; ++step) {
       if (here.residual <= tolerance) {
@@ -147,8 +167,7 @@ class discounted_mle {
         return out;
       }
 
-      weighted_gram(x, here.h, ws.weighted, hessian);
-      hessian.diagonal().array() += lambda_;
+      full_hessian(x, here, ws.weighted, tail, hessian);
 
       // The model minimiser over the ball.
       ws.llt.compute(hessian);
@@ -172,7 +191,7 @@ class discounted_mle {
         target = ws.eigen.eigenvectors() * (coef.array() / (lambda.array() + nu)).matrix();
       }
 
-      evaluate(x, r, w, target, trial);
+      evaluate(x, r, w, target, trial, tail);
       if (trial.residual <= 0.5 * best) {  // the full step
         out.theta = target;
         std::swap(here, trial);
@@ -189,18 +208,18 @@ class discounted_mle {
       // Far from the solution: Armijo backtracking on eq. (5) along the step.
       ws.step = target - out.theta;
       const double slope = here.g.dot(ws.step);  // < 0: the model decreases along the step
-      const double f = objective_at(here.z, r, w, out.theta);
-      double t = 1.0, f_next = objective_at(trial.z, r, w, target);
+      const double f = objective_at(here.z, r, w, out.theta, tail);
+      double t = 1.0, f_next = objective_at(trial.z, r, w, target, tail);
       ws.next = target;
       while (f_next > f + 1e-4 * t * slope && t > 1e-10) {
         t *= 0.5;
         ws.next = out.theta + t * ws.step;
         ws.scratch.noalias() = x.transpose() * ws.next;
-        f_next = objective_at(ws.scratch, r, w, ws.next);
+        f_next = objective_at(ws.scratch, r, w, ws.next, tail);
       }
       if (t <= 1e-10) throw numerical_error("dpb::discounted_mle: the line search found no decrease of eq. (5)");
       out.theta = ws.next;
-      evaluate(x, r, w, out.theta, here);
+      evaluate(x, r, w, out.theta, here, tail);
       best = std::min(best, here.residual);
     }
     throw numerical_error("dpb::discounted_mle: projected Newton did not converge in 200 steps");
@@ -209,11 +228,13 @@ class discounted_mle {
  private:
   /// One pass over the observations at θ: z, c, h, the gradient and the KKT residual.
   template <class X, class R, class W>
-  void evaluate(const X& x, const R& r, const W& w, const Eigen::VectorXd& theta, typename workspace::point& at) const {
+  void evaluate(const X& x, const R& r, const W& w, const Eigen::VectorXd& theta, typename workspace::point& at,
+                const quadratic_term& tail) const {
     margins(x, theta, at.z);
     derivatives(at.z, r, w, at.c, at.h);
     combine(x, at.c, at.g);
     at.g += lambda_ * theta;
+    if (!tail.empty()) at.g += tail.b + tail.Q * theta;
     if (!at.g.allFinite()) throw numerical_error("dpb::discounted_mle: the gradient of eq. (5) is not finite");
     at.nu = 0.0;
     at.residual = at.g.norm();
@@ -221,6 +242,15 @@ class discounted_mle {
       at.nu = std::max(0.0, -at.g.dot(theta) / theta.squaredNorm());
       at.residual = (at.g + at.nu * theta).norm();
     }
+  }
+
+  /// H = X diag(h) Xᵀ + λI + Q at the point `at`.
+  template <class X>
+  void full_hessian(const X& x, const typename workspace::point& at, Eigen::MatrixXd& weighted,
+                    const quadratic_term& tail, Eigen::MatrixXd& out) const {
+    weighted_gram(x, at.h, weighted, out);
+    out.diagonal().array() += lambda_;
+    if (!tail.empty()) out += tail.Q;
   }
 
   /// The dimension of X when it is stored as a contiguous column-major d×n block with 2 ≤ d ≤ 8
@@ -336,6 +366,15 @@ class discounted_mle {
         h(s) = w(s) * slope;
       }
     }
+  }
+
+  /// Objective of eq. (5) plus `tail` from z = Xᵀθ.
+  template <class R, class W>
+  double objective_at(const Eigen::VectorXd& z, const R& r, const W& w, const Eigen::VectorXd& theta,
+                      const quadratic_term& tail) const {
+    double f = objective_at(z, r, w, theta);
+    if (!tail.empty()) f += tail.b.dot(theta) + 0.5 * theta.dot(tail.Q * theta);
+    return f;
   }
 
   /// Objective of eq. (5) plus (ν/2)‖θ‖² from z = Xᵀθ.

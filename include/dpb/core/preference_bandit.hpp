@@ -41,6 +41,14 @@ struct bandit_options {
   double S = 1.0;               ///< S > 0, the bound ‖θ*‖ ≤ S and the constraint of eq. (5)
   std::optional<double> D = std::nullopt;     ///< D > 0, the bound ‖X‖ ≤ D; default: the largest ‖X‖ of the pool
   std::optional<double> c_mu = std::nullopt;  ///< c_μ > 0 of Definition 1; default: the link's min_slope(S·D)
+  /// Eq. (5) sums the newest `exact_answers` answers one by one. An older answer, whose weight is
+  /// then below γ^exact_answers, enters as the second-order Taylor model of its term at the θ̂ of
+  /// the round it aged out, discounted on from there; so `tell` costs O(exact_answers · d²)
+  /// however long the learner runs. Needs a discount with decay γ < 1. Default: 2·N(γ) for such
+  /// a discount (922 for γ = 0.99, where the modelled answers hold a fraction γ^{2N(γ)} ≈ 10⁻⁴
+  /// of the weight), every answer otherwise. A value at or beyond the discount's horizon sums
+  /// every answer that carries weight. docs/theory.md bounds the effect on θ̂.
+  std::optional<std::size_t> exact_answers = std::nullopt;
 };
 
 namespace detail {
@@ -181,7 +189,7 @@ class preference_bandit {
         options_(validated(options)), link_(std::move(link)), d_(pool_.dim()),
         D_(options_.D ? *options_.D : largest_norm(pool_.candidates())),
         c_mu_(options_.c_mu ? *options_.c_mu : link_.min_slope(options_.S * D_)),
-        history_(d_), design_(d_, options_.lambda, discount_),
+        window_(exact_window(discount_, options_)), history_(d_), design_(d_, options_.lambda, discount_),
         estimator_(link_, options_.lambda, options_.S), theta_(Eigen::VectorXd::Zero(d_)) {
     if (d_ < 1 || pool_.size() < 1)
       detail::fail(who, "the pool is ", d_, "x", pool_.size(), " but must not be empty");
@@ -268,6 +276,10 @@ class preference_bandit {
   const Radius& radius() const noexcept { return radius_; }
   /// The observations that still carry weight (oldest first).
   const observation_history& history() const noexcept { return history_; }
+  /// How many of the newest answers eq. (5) sums one by one (see `bandit_options::exact_answers`).
+  std::size_t exact_answers() const noexcept { return std::size_t(window_); }
+  /// The Taylor model of the older answers that eq. (5) adds (empty while there are none).
+  const quadratic_term& modelled_answers() const noexcept { return folded_terms_; }
 
   /// Writes the whole learner state (format: docs/state-format.md). A learner built with the same
   /// pool and policies that `load`s it continues bit-identically.
@@ -288,6 +300,12 @@ class preference_bandit {
     for (Eigen::Index s = 0; s < history_.size(); ++s) {
       w.reals("x", history_.queries().col(s));
       w.real("r", history_.labels()(s));
+    }
+    w.field("modelled", folded_);
+    if (!folded_terms_.empty()) {
+      w.reals("model_b", folded_terms_.b);
+      w.reals("model_Q", folded_terms_.Q.reshaped());
+      w.real("model_scale", folded_terms_.scale);
     }
     if constexpr (requires(const Pool& p, std::ostream& o) { p.save_state(o); }) {
       std::ostringstream pool_state;
@@ -324,6 +342,16 @@ class preference_bandit {
       const Eigen::VectorXd x = r.reals("x", d_);
       history.push(x, r.real("r"));
     }
+    const auto modelled = r.integer("modelled");
+    if (modelled != std::max<Eigen::Index>(0, n - window_))
+      detail::fail(where, "the state models ", modelled, " of its ", n, " answers but this learner sums the newest ",
+                   window_, " exactly (bandit_options::exact_answers differs)");
+    quadratic_term model;
+    if (modelled > 0) {
+      model.b = r.reals("model_b", d_);
+      model.Q = r.reals("model_Q", d_ * d_).reshaped(d_, d_);
+      model.scale = r.real("model_scale");
+    }
     Pool pool = pool_;
     if constexpr (requires(Pool& p, std::istream& i) { p.load_state(i); }) {
       std::istringstream pool_state(r.text("pool"));
@@ -336,11 +364,13 @@ class preference_bandit {
     theta_ = theta;
     design_.assign(std::move(v));
     history_ = std::move(history);
+    folded_ = modelled;
+    folded_terms_ = std::move(model);
     warm_ = false;
     if constexpr (detail::geometric_weights<Discount>) {
       if (history_.size() > 0) {  // what the last solve left, recomputed: the learner continues bit-identically
         fill_weights();
-        estimator_.evaluate(history_.queries(), history_.labels(), weights_, theta_, solve_scratch_);
+        estimator_.evaluate(summed_queries(), summed_labels(), weights_, theta_, solve_scratch_, folded_terms_);
         keep_derivatives();
       }
     }
@@ -356,7 +386,28 @@ class preference_bandit {
     if (o.D && (!(*o.D > 0.0) || !std::isfinite(*o.D))) detail::fail(who, "D = ", *o.D, " must be finite and > 0");
     if (o.c_mu && (!(*o.c_mu > 0.0) || !std::isfinite(*o.c_mu)))
       detail::fail(who, "c_mu = ", *o.c_mu, " must be finite and > 0");
+    if (o.exact_answers && *o.exact_answers < 1)
+      detail::fail(who, "exact_answers = ", *o.exact_answers, " must be >= 1");
     return o;
+  }
+
+  /// The newest answers eq. (5) sums one by one (`bandit_options::exact_answers`).
+  static Eigen::Index exact_window(const Discount& discount, const bandit_options& o) {
+    constexpr auto all = std::numeric_limits<Eigen::Index>::max();
+    bool decays = false;
+    if constexpr (detail::geometric_weights<Discount>) decays = discount.decay() < 1.0;
+    if (!decays) {
+      if (o.exact_answers)
+        detail::fail(who, "exact_answers = ", *o.exact_answers,
+                     " needs a discount with decay < 1 (this one keeps every weight, so a model of old answers would "
+                     "never fade)");
+      return all;
+    }
+    if constexpr (detail::geometric_weights<Discount>) {
+      const std::size_t n = o.exact_answers ? *o.exact_answers : 2 * discount.effective_memory();
+      return n >= std::size_t(all) ? all : Eigen::Index(n);
+    }
+    return all;
   }
 
   static double largest_norm(const Eigen::MatrixXd& x) {
@@ -372,6 +423,7 @@ class preference_bandit {
     if (expires) {
       expired_ = history_.queries().col(0);
       history_.pop_oldest();
+      if (folded_ > 0) --folded_;  // it was modelled; its model term weighs below 1e-16 and stays
     }
     design_.add(x, expires ? &expired_ : nullptr, history_);
     return expires;
@@ -386,22 +438,60 @@ class preference_bandit {
   /// (kept in `warm_gradient_`, `warm_hessian_`) and the m new observations alone, and the
   /// start is the Newton point they give: the first Newton step at O(m d²) rather than a pass
   /// over the history. The solution is eq. (5)'s whatever the start; the start saves one pass.
+  ///
+  /// Answers that age past `window_` are modelled first (see `model_aged`); at θ̂ the model has
+  /// the same gradient and Hessian as the terms it replaces, so the predicted start is unchanged.
   void refit(Eigen::Index m, bool expired) {
-    const Eigen::Index n = history_.size();
+    model_aged(m);
+    const Eigen::Index n = history_.size() - folded_;
     fill_weights();
     Eigen::VectorXd start = theta_;
     if constexpr (detail::geometric_weights<Discount>) {
       if (warm_ && m <= n && (discount_.decay() < 1.0 || !expired)) start = predicted_start(m);
     }
-    const mle_result fit = estimator_.solve(history_.queries(), history_.labels(), weights_, start, solve_scratch_);
+    const mle_result fit =
+        estimator_.solve(summed_queries(), summed_labels(), weights_, start, solve_scratch_, folded_terms_);
     theta_ = fit.theta;
     multiplier_ = fit.multiplier;
     keep_derivatives();
   }
 
-  /// weights_(s) = w(age of observation s), oldest first.
+  /// The answers eq. (5) sums one by one: the newest history_.size() − folded_.
+  auto summed_queries() const { return history_.queries().rightCols(history_.size() - folded_); }
+  auto summed_labels() const { return history_.labels().tail(history_.size() - folded_); }
+
+  /// After m more rounds: the model of the older answers is discounted by decay^m, and each
+  /// answer now older than `window_` joins it as the second-order Taylor model of its term
+  /// w [m(Xᵀθ) − R Xᵀθ] at θ̂ (z = Xᵀθ̂, c = w(μ(z) − R), h = w μ̇(z)):
+  /// b += (c − h z) X, Q += h X Xᵀ, so that the model's gradient is b + Qθ.
+  void model_aged(Eigen::Index m) {
+    if constexpr (detail::geometric_weights<Discount>) model_aged_geometric(m);
+  }
+
+  void model_aged_geometric(Eigen::Index m) {
+    if (window_ == std::numeric_limits<Eigen::Index>::max()) return;
+    const Eigen::Index n = history_.size(), first_summed = std::max<Eigen::Index>(0, n - window_);
+    if (first_summed == folded_ && folded_terms_.empty()) return;
+    if (folded_terms_.empty()) folded_terms_ = quadratic_term::zero(d_);
+    double scale = 1.0;
+    for (Eigen::Index a = 0; a < m; ++a) scale *= discount_.decay();
+    folded_terms_.b *= scale;
+    folded_terms_.Q *= scale;
+    folded_terms_.scale *= scale;
+    for (Eigen::Index s = folded_; s < first_summed; ++s) {
+      const auto x = history_.queries().col(s);
+      const double w = std::pow(discount_.decay(), double(n - 1 - s));
+      const double z = x.dot(theta_), c = w * (link_.mean(z) - history_.labels()(s)), h = w * link_.slope(z);
+      folded_terms_.b.noalias() += (c - h * z) * x;
+      folded_terms_.Q.noalias() += h * x * x.transpose();
+      folded_terms_.scale += w * x.norm();
+    }
+    folded_ = first_summed;
+  }
+
+  /// weights_(s) = w(age of summed answer s), oldest first.
   void fill_weights() {
-    const Eigen::Index n = history_.size();
+    const Eigen::Index n = history_.size() - folded_;
     weights_.resize(n);
     if constexpr (detail::geometric_weights<Discount>) {  // decay^age by recurrence, as V_t is built
       double w = 1.0;
@@ -415,12 +505,13 @@ class preference_bandit {
   void keep_derivatives() {
     if constexpr (detail::geometric_weights<Discount>) {
       warm_gradient_ = solve_scratch_.gradient();
-      warm_hessian_ = estimator_.hessian(history_.queries(), solve_scratch_);
+      warm_hessian_ = estimator_.hessian(summed_queries(), solve_scratch_, folded_terms_);
       warm_ = true;
     }
   }
 
-  /// The Newton point at θ̂ of the objective after the m newest observations (see `refit`).
+  /// The Newton point at θ̂ of the objective after the m newest observations (see `refit`);
+  /// weights_ covers the summed answers, the newest last.
   Eigen::VectorXd predicted_start(Eigen::Index m) const {
     double scale = 1.0;  // decay^m
     for (Eigen::Index a = 0; a < m; ++a) scale *= discount_.decay();
@@ -431,7 +522,7 @@ class preference_bandit {
     for (Eigen::Index a = 0; a < m; ++a) {
       const Eigen::Index s = history_.size() - 1 - a;
       const auto x = history_.queries().col(s);
-      const double z = x.dot(theta_), w = weights_(s);
+      const double z = x.dot(theta_), w = weights_(weights_.size() - 1 - a);
       g += w * (link_.mean(z) - history_.labels()(s)) * x;
       h.noalias() += (w * link_.slope(z)) * x * x.transpose();
     }
@@ -527,11 +618,15 @@ class preference_bandit {
   double D_;
   double c_mu_;
   std::size_t t_ = 0;
+  Eigen::Index window_;  // answers summed one by one in eq. (5); max(): all
   observation_history history_;
   design_matrix<Discount> design_;
   discounted_mle<Link> estimator_;
   Eigen::VectorXd theta_;
   double multiplier_ = 0.0;
+  // The oldest folded_ answers of history_ enter eq. (5) through folded_terms_ (see model_aged).
+  Eigen::Index folded_ = 0;
+  quadratic_term folded_terms_;
   // Scratch reused across calls, so ask allocates nothing per candidate.
   std::vector<scored> top_;
   std::vector<double> lower_;

@@ -23,7 +23,7 @@
 namespace dpb::io {
 
 /// The version this library writes and the only one it reads.
-inline constexpr int state_version = 1;
+inline constexpr int state_version = 2;
 
 namespace detail {
 
