@@ -1,4 +1,5 @@
 #include <dpb/baselines/acquisition_function.hpp>
+#include <dpb/baselines/detail/information_kernel.hpp>
 #include <dpb/baselines/max_regret.hpp>
 #include <dpb/baselines/mutual_information.hpp>
 #include <dpb/baselines/random_acquisition.hpp>
@@ -12,8 +13,13 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
+#include <numbers>
 #include <random>
+#include <tuple>
 #include <vector>
 
 static_assert(dpb::acquisition_function<dpb::volume_removal, dpb::fixed_pool>);
@@ -148,8 +154,133 @@ TEST_CASE("mutual information: equals H(answer) − H(answer | w), also for extr
       mean_h += h(p) / double(w.cols());
     }
     CAPTURE(j);
-    CHECK(s.score(j) == Approx(h(mean_p) - mean_h).margin(1e-12));
+    CHECK(s.score(j) == Approx(h(mean_p) - mean_h).epsilon(0.0).margin(1e-12));
   }
+}
+
+TEST_CASE("mutual information: chunked products and ragged tiles match the formula with many samples",
+          "[baselines][acquisition]") {
+  // M = 1100 samples: three partial products Π(1 + e) of at most 512 factors; K = 21 candidates:
+  // two full tiles of 8 and a ragged one of 5.
+  std::mt19937_64 rng{Catch::rngSeed()};
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd x(3, 21), w(3, 1100);
+  for (auto& v : x.reshaped()) v = 2.0 * normal(rng);
+  for (auto& v : w.reshaped()) v = normal(rng);
+  x.col(20) << 300.0, -200.0, 100.0;  // margins in the hundreds: e^{−|z|} near or below the cutoff
+  const auto s = dpb::mutual_information{}.score(dpb::fixed_pool(x), samples(w), 1, rng);
+  REQUIRE(s.score.size() == x.cols());
+  const double m = static_cast<double>(w.cols());
+  for (Eigen::Index j = 0; j < x.cols(); ++j) {
+    // I = H(mean p) − mean H(p) in bits, from the probabilities term by term.
+    const auto t = [](double v) { return v > 0.0 ? -v * std::log2(v) : 0.0; };
+    double mean_p = 0.0, mean_h = 0.0;
+    for (Eigen::Index k = 0; k < w.cols(); ++k) {
+      const double z = x.col(j).dot(w.col(k));
+      const double p = z >= 0 ? 1.0 / (1.0 + std::exp(-z)) : std::exp(z) / (1.0 + std::exp(z));
+      mean_p += p / m;
+      mean_h += (t(p) + t(1.0 - p)) / m;
+    }
+    const double expected = t(mean_p) + t(1.0 - mean_p) - mean_h;
+    CAPTURE(j, expected);
+    CHECK(s.score(j) == Approx(std::max(0.0, expected)).epsilon(0.0).margin(1e-12));
+  }
+}
+
+TEST_CASE("mutual information: a NaN posterior sample gives NaN scores, not 0", "[baselines][acquisition]") {
+  // The pool rejects non-finite candidates; a broken sample must still not pass as "no information".
+  Eigen::MatrixXd w(2, 3);
+  w << 1.0, 0.0, std::numeric_limits<double>::quiet_NaN(),
+       0.0, 1.0, 0.8;
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Constant(2, 10, 0.5);
+  std::mt19937_64 rng{1};
+  const auto s = dpb::mutual_information{}.score(dpb::fixed_pool(x), samples(w), 1, rng);
+  for (Eigen::Index j = 0; j < x.cols(); ++j) {
+    CAPTURE(j);
+    CHECK(std::isnan(s.score(j)));
+  }
+}
+
+namespace {
+/// |a − b| in units in the last place of b (b > 0 normal).
+double ulps_from(double a, double b) { return std::abs(a - b) / (std::nextafter(b, 2.0 * b + 1.0) - b); }
+}  // namespace
+
+TEST_CASE("information kernel: the packet e^{-a} is within 2 ulp of std::exp", "[baselines][acquisition][exp]") {
+  // The documented bound is 1 ulp of the exact e^{−a}; std::exp (glibc) is within 1 ulp too, so
+  // the two may differ by 2 ulp. Above the 708 cutoff the packet result is exactly 0.
+  std::mt19937_64 rng{Catch::rngSeed()};
+  std::uniform_real_distribution<double> wide(0.0, 708.0), narrow(0.0, 1.0);
+  using packet = dpb::detail::information_packet;
+  constexpr int lanes = dpb::detail::packet_traits<packet>::lanes;
+  double worst = 0.0, worst_at = 0.0;
+  const auto check = [&](const double (&a)[lanes]) {
+    packet va, ve;
+    std::memcpy(&va, a, sizeof va);
+    dpb::detail::exp_neg_packet(va, ve);
+    double e[lanes];
+    std::memcpy(e, &ve, sizeof e);
+    for (int l = 0; l < lanes; ++l) {
+      double scalar = 0.0;
+      dpb::detail::exp_neg_packet(a[l], scalar);  // the same method on a plain double
+      const double ref = std::exp(-a[l]);
+      const double u = ulps_from(e[l], ref), us = ulps_from(scalar, ref);
+      if (std::max(u, us) > worst) worst = std::max(u, us), worst_at = a[l];
+    }
+  };
+  double a[lanes];
+  for (int i = 0; i < 200000; ++i) {
+    for (int l = 0; l < lanes; ++l) a[l] = (i % 2 == 0 ? wide(rng) : narrow(rng));
+    check(a);
+  }
+  // Around the reduction's switch points n ln2 ± ln2/2 and at the ends of the range.
+  for (int n = 0; n <= 1021; ++n)
+    for (double off : {-0.5, -0.5 + 1e-12, 0.0, 0.5 - 1e-12, 0.5}) {
+      const double v = std::clamp((n + off) * std::numbers::ln2, 0.0, 708.0);
+      for (int l = 0; l < lanes; ++l) a[l] = v;
+      check(a);
+    }
+  CAPTURE(worst, worst_at);
+  CHECK(worst <= 2.0);
+
+  double e = -1.0;
+  dpb::detail::exp_neg_packet(0.0, e);
+  CHECK(e == 1.0);  // exact at 0
+  for (double big : {708.0000001, 745.0, 746.0, 1e6, std::numeric_limits<double>::infinity()}) {
+    dpb::detail::exp_neg_packet(big, e);
+    CAPTURE(big);
+    CHECK(e == 0.0);
+    CHECK(std::exp(-big) < 3.4e-308);  // the absolute error of returning 0
+  }
+  dpb::detail::exp_neg_packet(std::numeric_limits<double>::quiet_NaN(), e);
+  CHECK(std::isnan(e));
+}
+
+TEST_CASE("information kernel: the AVX2 twin's scores are bit-identical to the portable kernel's",
+          "[baselines][acquisition][dispatch]") {
+#ifdef DPB_INFORMATION_AVX2_DISPATCH
+  if (!dpb::detail::information_uses_avx2()) {
+    WARN("this processor has no AVX2: only the portable kernel runs here");
+    return;
+  }
+  std::mt19937_64 rng{Catch::rngSeed()};
+  std::normal_distribution<double> normal;
+  for (const auto& [d, k, m] : {std::tuple{4, 203, 100}, std::tuple{1, 9, 1}, std::tuple{7, 64, 1300}}) {
+    Eigen::MatrixXd x(d, k), w(d, m);
+    for (auto& v : x.reshaped()) v = 3.0 * normal(rng);
+    for (auto& v : w.reshaped()) v = normal(rng);
+    x.col(0).setConstant(400.0);  // margins beyond the exp cutoff
+    x.col(1).setZero();
+    Eigen::VectorXd portable(k), avx2(k);
+    dpb::detail::information_scores_portable(d, m, w.data(), x.data(), k, portable.data());
+    dpb::detail::information_scores_avx2(d, m, w.data(), x.data(), k, avx2.data());
+    CAPTURE(d, k, m);
+    CHECK(std::memcmp(portable.data(), avx2.data(), sizeof(double) * std::size_t(k)) == 0);
+    CHECK((portable.array() == avx2.array()).all());
+  }
+#else
+  SUCCEED("this build has no run-time AVX2 dispatch (it has AVX2 or is not x86-64 GCC/Clang)");
+#endif
 }
 
 TEST_CASE("max regret: hand-computed objectives with the reward-range scale", "[baselines][acquisition]") {
