@@ -1,5 +1,5 @@
 // tell latency: one batch of b = 10 answers at round t (V_t updated ten times, eq. (5) solved
-// once, warm-started, over the newest 2·N(γ) answers and the Taylor model of the older ones). Each iteration restores the learner at round t first, so every batch is
+// once, warm-started, over the newest 917 answers and the Taylor model of the older ones). Each iteration restores the learner at round t first, so every batch is
 // timed at the same t; `restore` times that copy alone. With --dpb_export=DIR it instead writes
 // each problem (history, V, θ̂, the batch) and dpb's θ̂ after the batch for bench/reference.
 #include "npy.hpp"

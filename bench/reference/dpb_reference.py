@@ -3,7 +3,7 @@
 `ask` is the DPB score of eq. (4), |Xᵀθ̂| + α‖X‖_{V⁻¹}, over every candidate with the top-b by
 partial selection, in the three vectorised forms research code uses (`ASK_VARIANTS`);
 `tell` adds a batch of answers to V_t and re-solves the discounted logistic MLE of eq. (5) by
-projected Newton from the previous θ̂ (the newest 2·N(γ) answers one by one, the older ones
+projected Newton from the previous θ̂ (the newest `exact_answers` answers one by one, the older ones
 through their Taylor model), as dpb's `preference_bandit::tell` does. Only NumPy
 (Debian's python3-numpy, run with /usr/bin/python3).
 """

@@ -166,11 +166,11 @@ TEST_CASE("bandit: a saved and loaded learner continues bit-identically", "[core
   const dpb::bandit_options options{.lambda = 1.0, .delta = 0.1, .S = 1.0, .D = 3.0, .c_mu = 0.05};
   resampling a(dpb::resampled_pool(phi, 100, 11), dpb::geometric_discount{0.9}, {}, options);
   std::mt19937_64 user_a{5};
-  for (int t = 0; t < 30; ++t) {  // 120 answers: past the 2·N(0.9) = 48 summed one by one
+  for (int t = 0; t < 30; ++t) {  // 120 answers: past the 88 summed one by one (0.9^88 < 1e-4)
     const auto qs = a.ask(4);
     a.tell(qs, answer(qs, theta_star, user_a));
   }
-  REQUIRE(a.exact_answers() == 48);
+  REQUIRE(a.exact_answers() == 88);
   REQUIRE_FALSE(a.modelled_answers().empty());
   std::stringstream state;
   a.save(state);
@@ -239,7 +239,7 @@ TEST_CASE("bandit: invalid arguments are rejected with the argument's name and v
   CHECK_THROWS_WITH((dpb::preference_bandit<dpb::logistic_link, dpb::no_discount>(
                         dpb::pair_pool::halves(phi), {}, {}, {.exact_answers = 100})),
                     Catch::Contains("exact_answers = 100 needs a discount with decay < 1"));
-  CHECK(make({}).exact_answers() == 922);  // 2·N(0.99) = 2·461
+  CHECK(make({}).exact_answers() == 917);  // the first age with 0.99^a < 1e-4: ln(1e-4)/ln(0.99) = 916.4
   CHECK(make({.exact_answers = 10}).exact_answers() == 10);
   CHECK(dpb::preference_bandit<dpb::logistic_link, dpb::no_discount>(dpb::pair_pool::halves(phi)).exact_answers() ==
         std::size_t(std::numeric_limits<Eigen::Index>::max()));

@@ -360,6 +360,9 @@ TEST_CASE("Indexing: V_t and theta_hat_t both cover the first t observations wit
   dpb::bandit_options opt;
   opt.lambda = lambda;
   opt.D = 1.0;
+  // Eq. (5) over every answer, none through the Taylor model of old answers (whose effect on θ̂
+  // has its own test in tests/core): this test is about the indexing of eq. (5) itself.
+  opt.exact_answers = dpb::geometric_discount(gamma).horizon();
   dpb::preference_bandit<dpb::logistic_link, dpb::geometric_discount, dpb::theorem1_radius, dpb::fixed_pool> bandit(
       dpb::fixed_pool(pool), dpb::geometric_discount(gamma), {}, opt);
   const Eigen::VectorXd theta_star = random_direction(d, rng);

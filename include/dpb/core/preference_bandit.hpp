@@ -44,10 +44,11 @@ struct bandit_options {
   /// Eq. (5) sums the newest `exact_answers` answers one by one. An older answer, whose weight is
   /// then below γ^exact_answers, enters as the second-order Taylor model of its term at the θ̂ of
   /// the round it aged out, discounted on from there; so `tell` costs O(exact_answers · d²)
-  /// however long the learner runs. Needs a discount with decay γ < 1. Default: 2·N(γ) for such
-  /// a discount (922 for γ = 0.99, where the modelled answers hold a fraction γ^{2N(γ)} ≈ 10⁻⁴
-  /// of the weight), every answer otherwise. A value at or beyond the discount's horizon sums
-  /// every answer that carries weight. docs/theory.md bounds the effect on θ̂.
+  /// however long the learner runs. Needs a discount with decay γ < 1. Default for such a
+  /// discount: the first age a with γ^a < 10⁻⁴ (917 for γ = 0.99, 2·N(γ) = 922), so the modelled
+  /// answers hold less than 10⁻⁴ of the weight; every answer otherwise. A value at or beyond the
+  /// discount's horizon sums every answer that carries weight. docs/theory.md bounds the effect
+  /// on θ̂.
   std::optional<std::size_t> exact_answers = std::nullopt;
 };
 
@@ -391,6 +392,11 @@ class preference_bandit {
     return o;
   }
 
+  /// The first age a at which decay^a < 10⁻⁴: the default of `bandit_options::exact_answers`.
+  static std::size_t modelled_age(double decay) {
+    return static_cast<std::size_t>(std::ceil(std::log(1e-4) / std::log(decay)));
+  }
+
   /// The newest answers eq. (5) sums one by one (`bandit_options::exact_answers`).
   static Eigen::Index exact_window(const Discount& discount, const bandit_options& o) {
     constexpr auto all = std::numeric_limits<Eigen::Index>::max();
@@ -404,7 +410,7 @@ class preference_bandit {
       return all;
     }
     if constexpr (detail::geometric_weights<Discount>) {
-      const std::size_t n = o.exact_answers ? *o.exact_answers : 2 * discount.effective_memory();
+      const std::size_t n = o.exact_answers ? *o.exact_answers : modelled_age(discount.decay());
       return n >= std::size_t(all) ? all : Eigen::Index(n);
     }
     return all;
