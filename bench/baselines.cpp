@@ -3,6 +3,7 @@
 // 400 answers, and one posterior update (a 6000-step chain: burn-in 1000, 100 samples thinned
 // by 50) per sampler/likelihood pair.
 #include <dpb/baselines.hpp>
+#include <dpb/baselines/detail/information_kernel.hpp>
 
 #include <benchmark/benchmark.h>
 
@@ -81,6 +82,30 @@ void posterior_update(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * sampler.schedule().steps() * state.range(0));
 }
 
+/// The Information baseline's scoring kernel alone on K = 20,000 candidates, M = 100 unit-ball
+/// samples: the kernel compiled for the build's own instruction set (state.range(0) = 0), or the
+/// run-time dispatched one (1; the AVX2 twin in a build without AVX2 on a processor with it).
+void information_kernel(benchmark::State& state) {
+  const auto pool = dpb::pair_pool::halves(features());
+  const Eigen::MatrixXd& x = pool.candidates();
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd w(d, 100);
+  for (auto& v : w.reshaped()) v = normal(rng);
+  w.colwise().normalize();
+  Eigen::VectorXd score(x.cols());
+  const bool dispatched = state.range(0) == 1;
+  for (auto _ : state) {
+    if (dispatched)
+      dpb::detail::information_scores(d, w.cols(), w.data(), x.data(), x.cols(), score.data());
+    else
+      dpb::detail::information_scores_portable(d, w.cols(), w.data(), x.data(), x.cols(), score.data());
+    benchmark::DoNotOptimize(score.data());
+  }
+  state.SetLabel(dispatched && dpb::detail::information_uses_avx2() ? "avx2 twin" : "build's own");
+  state.SetItemsProcessed(state.iterations() * x.cols() * w.cols());
+}
+
 }  // namespace
 
 #define DPB_SELECT(learner) \
@@ -91,6 +116,7 @@ DPB_SELECT(dpb::dpp_learner);
 DPB_SELECT(dpb::information_learner);
 DPB_SELECT(dpb::max_regret_learner);
 DPB_SELECT(dpb::random_learner);
+BENCHMARK(information_kernel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_TEMPLATE(posterior_update, dpb::adaptive_metropolis, dpb::clipped_exponential_likelihood)
     ->Arg(10)->Arg(100)->Arg(390)->Arg(400)->Unit(benchmark::kMillisecond);
