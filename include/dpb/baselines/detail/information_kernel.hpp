@@ -27,6 +27,8 @@ inline constexpr int information_lanes = 8;
 /// product's relative rounding error is at most ~512 ulps, below 1e-13 after the logarithm.
 inline constexpr Eigen::Index information_log_chunk = 512;
 
+/// The packet of the portable kernel: the widest vector of doubles the build compiles for (a
+/// plain double without GCC/Clang vector extensions).
 #if defined(__GNUC__)
 #if defined(__AVX512F__)
 typedef double information_packet __attribute__((vector_size(64)));
