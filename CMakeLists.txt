@@ -28,9 +28,13 @@ target_link_libraries(dpb INTERFACE Eigen3::Eigen Boost::headers)
 # Warning flags for dpb's own tests, examples and benchmarks; never exported.
 add_library(dpb_warnings INTERFACE)
 target_compile_options(dpb_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${DPB_WERROR}>:-Werror>)
-# -march=native: GCC 12 reports -Wmaybe-uninitialized inside its own AVX-512 intrinsics as
-# inlined into Eigen's kernels; that warning is not about dpb's code, so it is silenced there only.
-target_compile_options(dpb_warnings INTERFACE $<$<BOOL:${DPB_NATIVE}>:-march=native -Wno-maybe-uninitialized>)
+# -march=native on an AVX-512 machine: GCC 12 reports, inside its own avx512fintrin.h as inlined
+# into Eigen's kernels, -W(maybe-)uninitialized on the deliberately undefined merge operand of
+# _mm512_undefined_* (GCC bug 105593, fixed in GCC 13) and -Warray-bounds on Eigen's masked
+# 8-lane loads of 2- and 3-element vectors. None is about dpb's code, so they are silenced in the
+# native build only; the default build keeps all three.
+target_compile_options(dpb_warnings INTERFACE
+  $<$<BOOL:${DPB_NATIVE}>:-march=native -Wno-maybe-uninitialized -Wno-uninitialized -Wno-array-bounds>)
 
 # Targets that the package exports, and the dependencies its config must find again.
 set(DPB_EXPORTED_TARGETS dpb)
