@@ -4,6 +4,7 @@
 // and are written with fortran_order True, so numpy.load gives the same d×K array.
 
 #include <Eigen/Core>
+#include <benchmark/benchmark.h>
 
 #include <cstdint>
 #include <filesystem>
@@ -68,6 +69,22 @@ inline std::filesystem::path export_dir(int& argc, char** argv) {
     }
   }
   return {};
+}
+
+/// The main of a benchmark program that can also export its problems: with --dpb_export=DIR it
+/// calls export_problems(DIR) and stops; otherwise register_benchmarks() and Google Benchmark.
+template <class Export, class Register>
+int export_or_benchmark(int argc, char** argv, Export export_problems, Register register_benchmarks) {
+  if (const auto dir = export_dir(argc, argv); !dir.empty()) {
+    export_problems(dir);
+    return 0;
+  }
+  register_benchmarks();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
 }
 
 }  // namespace dpb_bench

@@ -100,14 +100,5 @@ void register_benchmarks() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (const auto dir = dpb_bench::export_dir(argc, argv); !dir.empty()) {
-    export_problems(dir);
-    return 0;
-  }
-  register_benchmarks();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return dpb_bench::export_or_benchmark(argc, argv, export_problems, register_benchmarks);
 }

@@ -300,6 +300,13 @@ TEST_CASE("bandit: user-written policies plug in", "[core][bandit]") {
 namespace {
 /// sup |μ̈| of the logistic link: μ̈ = μ(1 − μ)(1 − 2μ) peaks at μ = (3 ± √3)/6, where it is √3/18.
 constexpr double logistic_curvature_bound = 0.0962250448649376;  // √3 / 18
+
+/// γ^age of n observations, oldest first (the weights of eq. (5) over a whole history).
+Eigen::VectorXd geometric_weights(double gamma, Eigen::Index n) {
+  Eigen::VectorXd w(n);
+  for (Eigen::Index s = 0; s < n; ++s) w(s) = std::pow(gamma, double(n - 1 - s));
+  return w;
+}
 }  // namespace
 
 TEST_CASE("bandit: modelling the answers older than exact_answers moves theta_hat by less than its bound",
@@ -334,8 +341,7 @@ TEST_CASE("bandit: modelling the answers older than exact_answers moves theta_ha
         bandit.tell(qs, answer(qs, theta_star, rng));
         const auto& h = bandit.history();
         const Eigen::Index n = h.size();
-        Eigen::VectorXd w(n);
-        for (Eigen::Index s = 0; s < n; ++s) w(s) = std::pow(gamma, double(n - 1 - s));
+        const Eigen::VectorXd w = geometric_weights(gamma, n);
         const dpb::mle_result full = exact.solve(h.queries(), h.labels(), w, bandit.theta_hat());
         double cubes = 0.0, scale = 1.0;
         for (Eigen::Index s = 0; s < n; ++s) {
@@ -375,8 +381,7 @@ TEST_CASE("bandit: with exact_answers at the horizon theta_hat is eq. (5) over t
   CHECK(bandit.modelled_answers().empty());
   const auto& h = bandit.history();
   REQUIRE(std::size_t(h.size()) == discount.horizon());
-  Eigen::VectorXd w(h.size());
-  for (Eigen::Index s = 0; s < h.size(); ++s) w(s) = std::pow(0.9, double(h.size() - 1 - s));
+  const Eigen::VectorXd w = geometric_weights(0.9, h.size());
   const auto full = dpb::discounted_mle<dpb::logistic_link>({}, 1.0, 1.0).solve(h.queries(), h.labels(), w,
                                                                                 Eigen::VectorXd::Zero(4));
   CHECK((bandit.theta_hat() - full.theta).norm() <= 1e-10);

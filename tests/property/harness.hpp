@@ -32,6 +32,13 @@ inline std::uint64_t run_seed(std::uint64_t base, std::uint64_t i) {
   return z ^ (z >> 31);
 }
 
+/// The bandit's options from a test configuration with fields lambda, delta, S and D (c_μ is the
+/// link's default μ̇(S·D)).
+template <class Config>
+dpb::bandit_options options_of(const Config& c) {
+  return {.lambda = c.lambda, .delta = c.delta, .S = c.S, .D = c.D};
+}
+
 /// A unit vector uniformly distributed on the sphere of ℝ^d.
 inline Eigen::VectorXd random_direction(Eigen::Index d, std::mt19937_64& rng) {
   std::normal_distribution<double> normal;

@@ -108,15 +108,6 @@ inline theorem2_bound bound_of(const regret_config& c, std::size_t T, double alp
   return b;
 }
 
-inline dpb::bandit_options options_of(const regret_config& c) {
-  dpb::bandit_options o;
-  o.lambda = c.lambda;
-  o.delta = c.delta;
-  o.S = c.S;
-  o.D = c.D;
-  return o;
-}
-
 /// Paired bootstrap over seeds of (slope of a, slope of b, slope of b − slope of a).
 struct slope_intervals {
   double a_lo, a_hi, b_lo, b_hi, diff_lo;

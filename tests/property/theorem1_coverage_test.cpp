@@ -77,15 +77,6 @@ run_outcome run(Bandit& bandit, const Link& link, const config& c, const drift_s
 template <class Link, class Radius>
 using fixed_pool_bandit = dpb::preference_bandit<Link, dpb::geometric_discount, Radius, dpb::fixed_pool>;
 
-dpb::bandit_options options_of(const config& c) {
-  dpb::bandit_options o;
-  o.lambda = c.lambda;
-  o.delta = c.delta;
-  o.S = c.S;
-  o.D = c.D;
-  return o;
-}
-
 std::string describe(const char* what, std::size_t k, std::size_t n, const std::vector<double>& pooled,
                      const std::vector<double>& per_run_max) {
   std::ostringstream s;

@@ -400,20 +400,17 @@ class preference_bandit {
   /// The newest answers eq. (5) sums one by one (`bandit_options::exact_answers`).
   static Eigen::Index exact_window(const Discount& discount, const bandit_options& o) {
     constexpr auto all = std::numeric_limits<Eigen::Index>::max();
-    bool decays = false;
-    if constexpr (detail::geometric_weights<Discount>) decays = discount.decay() < 1.0;
-    if (!decays) {
+    double decay = 1.0;
+    if constexpr (detail::geometric_weights<Discount>) decay = discount.decay();
+    if (!(decay < 1.0)) {
       if (o.exact_answers)
         detail::fail(who, "exact_answers = ", *o.exact_answers,
                      " needs a discount with decay < 1 (this one keeps every weight, so a model of old answers would "
                      "never fade)");
       return all;
     }
-    if constexpr (detail::geometric_weights<Discount>) {
-      const std::size_t n = o.exact_answers ? *o.exact_answers : modelled_age(discount.decay());
-      return n >= std::size_t(all) ? all : Eigen::Index(n);
-    }
-    return all;
+    const std::size_t n = o.exact_answers ? *o.exact_answers : modelled_age(decay);
+    return n >= std::size_t(all) ? all : Eigen::Index(n);
   }
 
   static double largest_norm(const Eigen::MatrixXd& x) {
@@ -470,29 +467,37 @@ class preference_bandit {
   /// answer now older than `window_` joins it as the second-order Taylor model of its term
   /// w [m(Xᵀθ) − R Xᵀθ] at θ̂ (z = Xᵀθ̂, c = w(μ(z) − R), h = w μ̇(z)):
   /// b += (c − h z) X, Q += h X Xᵀ, so that the model's gradient is b + Qθ.
+  /// Only a discount with decay < 1 has a finite window_ (see `exact_window`).
   void model_aged(Eigen::Index m) {
-    if constexpr (detail::geometric_weights<Discount>) model_aged_geometric(m);
+    if constexpr (detail::geometric_weights<Discount>) {
+      if (window_ != std::numeric_limits<Eigen::Index>::max()) model_aged_by(m, discount_.decay());
+    }
   }
 
-  void model_aged_geometric(Eigen::Index m) {
-    if (window_ == std::numeric_limits<Eigen::Index>::max()) return;
+  void model_aged_by(Eigen::Index m, double decay) {
     const Eigen::Index n = history_.size(), first_summed = std::max<Eigen::Index>(0, n - window_);
     if (first_summed == folded_ && folded_terms_.empty()) return;
     if (folded_terms_.empty()) folded_terms_ = quadratic_term::zero(d_);
-    double scale = 1.0;
-    for (Eigen::Index a = 0; a < m; ++a) scale *= discount_.decay();
+    const double scale = repeated_product(decay, m);
     folded_terms_.b *= scale;
     folded_terms_.Q *= scale;
     folded_terms_.scale *= scale;
     for (Eigen::Index s = folded_; s < first_summed; ++s) {
       const auto x = history_.queries().col(s);
-      const double w = std::pow(discount_.decay(), double(n - 1 - s));
+      const double w = std::pow(decay, double(n - 1 - s));
       const double z = x.dot(theta_), c = w * (link_.mean(z) - history_.labels()(s)), h = w * link_.slope(z);
       folded_terms_.b.noalias() += (c - h * z) * x;
       folded_terms_.Q.noalias() += h * x * x.transpose();
       folded_terms_.scale += w * x.norm();
     }
     folded_ = first_summed;
+  }
+
+  /// f^m by m multiplications, rounded as m rounds of the recursive updates are.
+  static double repeated_product(double f, Eigen::Index m) {
+    double p = 1.0;
+    for (Eigen::Index a = 0; a < m; ++a) p *= f;
+    return p;
   }
 
   /// weights_(s) = w(age of summed answer s), oldest first.
@@ -519,8 +524,7 @@ class preference_bandit {
   /// The Newton point at θ̂ of the objective after the m newest observations (see `refit`);
   /// weights_ covers the summed answers, the newest last.
   Eigen::VectorXd predicted_start(Eigen::Index m) const {
-    double scale = 1.0;  // decay^m
-    for (Eigen::Index a = 0; a < m; ++a) scale *= discount_.decay();
+    const double scale = repeated_product(discount_.decay(), m);
     const double lambda = options_.lambda;
     Eigen::VectorXd g = scale * (warm_gradient_ - lambda * theta_) + lambda * theta_;
     Eigen::MatrixXd h = scale * warm_hessian_;
