@@ -111,7 +111,7 @@ void export_problem(const std::filesystem::path& dir, const std::string& name, D
   dpb_bench::save_npy(out / "horizon.npy", double(p.learner.discount().horizon()));
   // The answers eq. (5) sums one by one and the Taylor model of the older ones (zero when none).
   const double window = double(p.learner.exact_answers());
-  const auto& model = p.learner.modelled_answers();
+  const auto& model = p.learner.aged_answers();
   dpb_bench::save_npy(out / "exact_answers.npy", window);
   dpb_bench::save_npy(out / "modelled.npy", std::max(0.0, double(h.size()) - window));
   dpb_bench::save_npy(out / "model_b.npy", model.empty() ? Eigen::VectorXd::Zero(d).eval() : model.b);

@@ -6,12 +6,12 @@
 #include <dpb/core/concepts.hpp>
 #include <dpb/core/design_matrix.hpp>
 #include <dpb/core/discount.hpp>
+#include <dpb/core/discounted_mle.hpp>
 #include <dpb/core/error.hpp>
-#include <dpb/core/estimator.hpp>
-#include <dpb/core/history.hpp>
 #include <dpb/core/link.hpp>
+#include <dpb/core/observation_history.hpp>
 #include <dpb/core/pool.hpp>
 #include <dpb/core/preference_bandit.hpp>
 #include <dpb/core/query.hpp>
 #include <dpb/core/radius.hpp>
-#include <dpb/io/state_format.hpp>
+#include <dpb/io/learner_state.hpp>

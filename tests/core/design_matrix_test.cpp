@@ -1,6 +1,6 @@
 #include <dpb/core/design_matrix.hpp>
 #include <dpb/core/discount.hpp>
-#include <dpb/core/history.hpp>
+#include <dpb/core/observation_history.hpp>
 
 #include <catch2/catch.hpp>
 

@@ -171,11 +171,11 @@ TEST_CASE("bandit: a saved and loaded learner continues bit-identically", "[core
     a.tell(qs, answer(qs, theta_star, user_a));
   }
   REQUIRE(a.exact_answers() == 88);
-  REQUIRE_FALSE(a.modelled_answers().empty());
+  REQUIRE_FALSE(a.aged_answers().empty());
   std::stringstream state;
-  a.save(state);
+  dpb::save(a, state);
   resampling b(dpb::resampled_pool(phi, 100, 999), dpb::geometric_discount{0.9}, {}, options);  // other pool seed
-  b.load(state);
+  dpb::load(b, state);
   std::mt19937_64 user_b = user_a;
   for (int t = 0; t < 8; ++t) {
     const auto qa = a.ask(4), qb = b.ask(4);
@@ -197,12 +197,12 @@ TEST_CASE("bandit: truncated, corrupt, other-version and foreign states are reje
   const auto qs = a.ask(3);
   a.tell(qs, std::vector<int>{1, 0, 1});
   std::stringstream saved;
-  a.save(saved);
+  dpb::save(a, saved);
   const std::string text = saved.str();
   auto load = [&](const std::string& s) {
     dpb::discounted_bandit b(dpb::pair_pool::halves(phi));
     std::istringstream in(s);
-    b.load(in);
+    dpb::load(b, in);
   };
   CHECK_NOTHROW(load(text));
   CHECK_THROWS_WITH(load(text.substr(0, text.size() / 2)), Catch::Contains("truncated"));
@@ -216,12 +216,12 @@ TEST_CASE("bandit: truncated, corrupt, other-version and foreign states are reje
   REQUIRE(body.rfind(header, 0) == 0);
   body.replace(0, header.size(), "dpb-state 9");
   char sum[32];
-  std::snprintf(sum, sizeof sum, "%016llx", static_cast<unsigned long long>(dpb::io::detail::fnv1a(body)));
+  std::snprintf(sum, sizeof sum, "%016llx", static_cast<unsigned long long>(dpb::detail::fnv1a64(body)));
   CHECK_THROWS_WITH(load(body + "checksum " + sum + "\nend\n"), Catch::Contains("version 9"));
   // A state of a learner with another dimension.
   dpb::discounted_bandit other(dpb::pair_pool::halves(Eigen::MatrixXd::Random(3, 10)));
   std::istringstream in(text);
-  CHECK_THROWS_WITH(other.load(in), Catch::Contains("d = 4") && Catch::Contains("d = 3"));
+  CHECK_THROWS_WITH(dpb::load(other, in), Catch::Contains("d = 4") && Catch::Contains("d = 3"));
 }
 
 TEST_CASE("bandit: invalid arguments are rejected with the argument's name and value", "[core][bandit][errors]") {
@@ -378,7 +378,7 @@ TEST_CASE("bandit: with exact_answers at the horizon theta_hat is eq. (5) over t
     const auto qs = bandit.ask(5);
     bandit.tell(qs, answer(qs, theta_star, rng));
   }
-  CHECK(bandit.modelled_answers().empty());
+  CHECK(bandit.aged_answers().empty());
   const auto& h = bandit.history();
   REQUIRE(std::size_t(h.size()) == discount.horizon());
   const Eigen::VectorXd w = geometric_weights(0.9, h.size());

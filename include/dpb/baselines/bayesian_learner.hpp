@@ -14,11 +14,11 @@
 #include <dpb/baselines/top_b.hpp>
 #include <dpb/core/concepts.hpp>
 #include <dpb/core/error.hpp>
-#include <dpb/core/history.hpp>
+#include <dpb/core/observation_history.hpp>
 #include <dpb/core/no_discount.hpp>
 #include <dpb/core/pair_pool.hpp>
 #include <dpb/core/query.hpp>
-#include <dpb/detail/check_answers.hpp>
+#include <dpb/core/detail/check_answers.hpp>
 
 #include <Eigen/Core>
 

@@ -11,8 +11,9 @@
 
 namespace dpb {
 
-/// The b candidates of largest score, best first; equal scores go to the lower index. The batch
-/// rule of the Greedy, Information, Max Regret and Random baselines (and of DPB itself).
+/// The b candidates of largest score, best first; equal scores go to the lower index
+/// (`detail::ranks_before`, the order DPB's own bounded heap of eq. (4) scores keeps too). The
+/// batch rule of the Greedy, Information, Max Regret and Random baselines.
 /// Models `batch_rule`.
 struct top_b {
   std::vector<Eigen::Index> select(const Eigen::MatrixXd& x, const Eigen::VectorXd& score, Eigen::Index b,

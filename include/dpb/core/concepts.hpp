@@ -20,7 +20,11 @@ namespace dpb {
 /// `potential(x)` = m(x) with m' = μ (the convex term of eq. (5)); `min_slope(r)` =
 /// inf_{|x| ≤ r} μ̇(x), the c_μ of Definition 1 for r = S·D. Laws the compiler cannot check
 /// (monotone, symmetric, m' = μ) are tested in tests/core/link_test.cpp.
-/// Models: logistic_link (the paper's), probit_link.
+/// Optional, for speed (eq. (5)'s solver uses each when present, the scalar members otherwise):
+/// `mean_and_slope(x)` → std::pair(μ(x), μ̇(x)) sharing work; `mean_and_slope(z, mean, slope)`
+/// filling two Eigen::ArrayXd from an Eigen array z; `potential(z)` → Eigen::ArrayXd of m(z)
+/// for an Eigen array z. Each must agree with the scalar members.
+/// Models: logistic_link (the paper's, with all three), probit_link.
 template <class L>
 concept link_function = requires(const L& l, double x) {
   { l.mean(x) } -> std::convertible_to<double>;
@@ -36,16 +40,26 @@ concept link_function = requires(const L& l, double x) {
 /// `tail_weight()` = Σ_{a ≥ N} weight(a) (the drift-bias factor of Lemma A1; 0 when nothing
 /// older than N counts); `horizon()` = the age from which every weight is (numerically) zero,
 /// so older observations may be forgotten.
-/// Optional: `decay()` — when present the weights are decay()^a for a < horizon() and the design
-/// matrix is updated recursively instead of re-summed.
+/// Refined by `geometric_discount_scheme` (weights decay()^a).
 /// Models: geometric_discount (the paper's), no_discount, sliding_window.
-template <class D>
-concept discount_scheme = requires(const D& d, std::size_t age) {
+template <class T>
+concept discount_scheme = requires(const T& d, std::size_t age) {
   { d.weight(age) } -> std::convertible_to<double>;
   { d.effective_memory() } -> std::convertible_to<std::size_t>;
   { d.weight_sum(age) } -> std::convertible_to<double>;
   { d.tail_weight() } -> std::convertible_to<double>;
   { d.horizon() } -> std::convertible_to<std::size_t>;
+};
+
+/// A `discount_scheme` whose weights are powers of one factor: weight(a) = decay()^a for
+/// a < horizon() (0 beyond), decay() in (0, 1]. The bandit then updates V_t recursively
+/// (V ← γV + XXᵀ + (1 − γ)λI) instead of re-summing it, predicts the next Newton start of eq. (5)
+/// from the last one, and (for decay() < 1) models the aged answers of
+/// `bandit_options::exact_answers`; a scheme without decay() gets the general, re-summing path.
+/// Models: geometric_discount (decay γ), no_discount (decay 1), sliding_window (decay 1 up to W).
+template <class T>
+concept geometric_discount_scheme = discount_scheme<T> && requires(const T& d) {
+  { d.decay() } -> std::convertible_to<double>;
 };
 
 /// What a confidence radius may depend on at round t (Theorem 1's ingredients).

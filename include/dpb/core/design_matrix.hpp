@@ -4,7 +4,7 @@
 
 #include <dpb/core/concepts.hpp>
 #include <dpb/core/error.hpp>
-#include <dpb/core/history.hpp>
+#include <dpb/core/observation_history.hpp>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -14,13 +14,6 @@
 #include <utility>
 
 namespace dpb {
-
-namespace detail {
-template <class D>
-concept geometric_weights = discount_scheme<D> && requires(const D& d) {
-  { d.decay() } -> std::convertible_to<double>;
-};
-}  // namespace detail
 
 /// V_t = Σ_{a<t} w(a) X_{t−a} X_{t−a}ᵀ + λI, eq. (4), kept with its Cholesky factor V = LLᵀ.
 ///
@@ -39,7 +32,7 @@ class design_matrix {
   /// `history` already holds x as its newest entry (used by schemes without decay()).
   void add(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::VectorXd* expired,
            const observation_history& history) {
-    if constexpr (detail::geometric_weights<Discount>) {
+    if constexpr (geometric_discount_scheme<Discount>) {
       const double g = discount_.decay();
       if (g != 1.0) {
         v_ *= g;

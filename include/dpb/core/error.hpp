@@ -49,6 +49,12 @@ template <class... Parts>
   throw dpb::invalid_argument(message(who, parts...));
 }
 
+/// Throws dpb::format_error: saved data that cannot be what it claims (a loader's check).
+template <class... Parts>
+[[noreturn]] void fail_format(std::string_view who, const Parts&... parts) {
+  throw dpb::format_error(message(who, parts...));
+}
+
 /// Rejects a matrix or vector with a NaN or infinite entry, naming the first one.
 template <class Derived>
 void require_finite(std::string_view who, std::string_view name, const Eigen::DenseBase<Derived>& m) {

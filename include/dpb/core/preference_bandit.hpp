@@ -4,16 +4,16 @@
 
 #include <dpb/core/concepts.hpp>
 #include <dpb/core/design_matrix.hpp>
+#include <dpb/core/detail/check_answers.hpp>
+#include <dpb/core/detail/ucb_ranking.hpp>
+#include <dpb/core/discounted_mle.hpp>
 #include <dpb/core/error.hpp>
-#include <dpb/core/estimator.hpp>
 #include <dpb/core/geometric_discount.hpp>
-#include <dpb/core/history.hpp>
 #include <dpb/core/logistic_link.hpp>
+#include <dpb/core/observation_history.hpp>
 #include <dpb/core/pair_pool.hpp>
 #include <dpb/core/query.hpp>
 #include <dpb/core/theorem1_radius.hpp>
-#include <dpb/detail/check_answers.hpp>
-#include <dpb/io/state_format.hpp>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -21,14 +21,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <istream>
 #include <limits>
-#include <memory>
 #include <optional>
-#include <ostream>
 #include <span>
-#include <sstream>
-#include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -52,129 +48,20 @@ struct bandit_options {
   std::optional<std::size_t> exact_answers = std::nullopt;
 };
 
-namespace detail {
-
-/// Candidates scored together by eq. (4)'s tile kernels, one per vector lane.
-inline constexpr int ucb_lanes = 8;
-
-/// Eq. (4) over `tiles` consecutive tiles of `ucb_lanes` candidates starting at `x` (d × lanes
-/// per tile, column-major): e = Xᵀθ̂ and q = ‖L⁻¹X‖² (V = LLᵀ) by forward substitution with the
-/// candidates in the inner (vector) dimension, so a tile stays in registers and every lane does
-/// the same arithmetic (equal candidates get equal scores wherever they sit). `lower` holds the
-/// strictly lower rows of L packed (row i at offset i(i − 1)/2), `inv_diag` the reciprocals of
-/// its diagonal. A tile where α√q < τ − |e| in every lane, tested in squares as α²q < r·|r| with
-/// r = τ − |e|, is passed over; for the others `contend(tile, e, q)` returns the new τ.
-/// Returns Σ (e + q), which is not finite if a candidate is not, even one passed over.
-/// D > 0 fixes d at compile time. Vectorised by Eigen for the instruction set compiled for.
-template <int D, class Contend>
-double ucb_scan_portable(Eigen::Index d, const double* x, Eigen::Index tiles, const double* lower,
-                         const double* inv_diag, const double* theta, double alpha2, double& tau, Contend&& contend) {
-  if constexpr (D > 0) d = D;
-  using lanes = Eigen::Array<double, ucb_lanes, 1>;
-  using stride = Eigen::InnerStride<(D > 0 ? D : Eigen::Dynamic)>;
-  Eigen::Array<double, ucb_lanes, (D > 0 ? D : Eigen::Dynamic)> y(ucb_lanes, d);
-  lanes guard = lanes::Zero();
-  alignas(64) double e_out[ucb_lanes], q_out[ucb_lanes];
-  for (Eigen::Index t = 0; t < tiles; ++t, x += ucb_lanes * d) {
-    lanes e = lanes::Zero(), q = lanes::Zero();
-    const double* li = lower;
-    for (Eigen::Index i = 0; i < d; li += i, ++i) {
-      lanes acc = Eigen::Map<const lanes, 0, stride>(x + i, ucb_lanes, 1, stride(d));
-      e += theta[i] * acc;
-      for (Eigen::Index k = 0; k < i; ++k) acc -= li[k] * y.col(k);
-      acc *= inv_diag[i];
-      y.col(i) = acc;
-      q += acc.square();
-    }
-    guard += e + q;
-    const lanes r = tau - e.abs();
-    if ((alpha2 * q - r * r.abs()).maxCoeff() < 0.0) continue;
-    lanes::Map(e_out) = e;
-    lanes::Map(q_out) = q;
-    tau = contend(t, e_out, q_out);
-  }
-  return guard.sum();
-}
-
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX2__)
-#define DPB_UCB_AVX2_DISPATCH 1
-/// Four doubles in one AVX register (GCC/Clang vector extension).
-typedef double ucb_v4 __attribute__((vector_size(32)));
-
-/// `ucb_scan_portable` for a build without AVX2 running on a processor with it: the same
-/// operations in the same order on 256-bit registers (no fused multiply-add, so the results are
-/// bit-identical to the portable kernel's), selected at run time by `ucb_scan`.
-template <int D, class Contend>
-__attribute__((target("avx2"))) double ucb_scan_avx2(Eigen::Index d, const double* x, Eigen::Index tiles,
-                                                     const double* lower, const double* inv_diag,
-                                                     const double* theta, double alpha2, double& tau,
-                                                     Contend&& contend) {
-  if constexpr (D > 0) d = D;
-  ucb_v4 fixed[D > 0 ? 2 * D : 1];
-  std::vector<double> scratch(D > 0 ? 0 : std::size_t(8 * d + 4));  // L⁻¹X of a tile, 32-byte aligned below
-  void* raw = scratch.data();
-  std::size_t space = scratch.size() * sizeof(double);
-  ucb_v4* y = D > 0 ? fixed : static_cast<ucb_v4*>(std::align(32, std::size_t(8 * d) * sizeof(double), raw, space));
-  ucb_v4 guard0 = {}, guard1 = {};
-  alignas(64) double e_out[ucb_lanes], q_out[ucb_lanes];
-  for (Eigen::Index t = 0; t < tiles; ++t, x += ucb_lanes * d) {
-    ucb_v4 e0 = {}, e1 = {}, q0 = {}, q1 = {};
-    const double* li = lower;
-    for (Eigen::Index i = 0; i < d; li += i, ++i) {
-      ucb_v4 a0 = {x[i], x[d + i], x[2 * d + i], x[3 * d + i]};
-      ucb_v4 a1 = {x[4 * d + i], x[5 * d + i], x[6 * d + i], x[7 * d + i]};
-      e0 += theta[i] * a0;
-      e1 += theta[i] * a1;
-      for (Eigen::Index k = 0; k < i; ++k) {
-        a0 -= li[k] * y[2 * k];
-        a1 -= li[k] * y[2 * k + 1];
-      }
-      a0 *= inv_diag[i];
-      a1 *= inv_diag[i];
-      y[2 * i] = a0;
-      y[2 * i + 1] = a1;
-      q0 += a0 * a0;
-      q1 += a1 * a1;
-    }
-    guard0 += e0 + q0;
-    guard1 += e1 + q1;
-    const ucb_v4 r0 = tau - (e0 < 0 ? -e0 : e0), r1 = tau - (e1 < 0 ? -e1 : e1);
-    const ucb_v4 m0 = alpha2 * q0 - r0 * (r0 < 0 ? -r0 : r0), m1 = alpha2 * q1 - r1 * (r1 < 0 ? -r1 : r1);
-    const auto below = (m0 < 0) & (m1 < 0);
-    if (below[0] && below[1] && below[2] && below[3]) continue;
-    for (int l = 0; l < 4; ++l) {
-      e_out[l] = e0[l];
-      e_out[l + 4] = e1[l];
-      q_out[l] = q0[l];
-      q_out[l + 4] = q1[l];
-    }
-    tau = contend(t, e_out, q_out);
-  }
-  double guard = 0.0;
-  for (int l = 0; l < 4; ++l) guard += guard0[l] + guard1[l];
-  return guard;
-}
-#endif
-
-/// `ucb_scan_portable`, or its AVX2 twin when the build lacks AVX2 and the processor has it.
-template <int D, class Contend>
-double ucb_scan(Eigen::Index d, const double* x, Eigen::Index tiles, const double* lower, const double* inv_diag,
-                const double* theta, double alpha2, double& tau, Contend&& contend) {
-#ifdef DPB_UCB_AVX2_DISPATCH
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  if (avx2) return ucb_scan_avx2<D>(d, x, tiles, lower, inv_diag, theta, alpha2, tau, contend);
-#endif
-  return ucb_scan_portable<D>(d, x, tiles, lower, inv_diag, theta, alpha2, tau, contend);
-}
-
-}  // namespace detail
-
 /// The discounted preference bandit (Algorithm 1). `ask(b)` picks the top-b candidates of the
 /// pool by the absolute UCB of eq. (4), `|Xᵀθ̂| + α_t ‖X‖_{V_t⁻¹}`; `tell` adds each answered
 /// query as one round to V_t and re-solves eq. (5).
 ///
 /// Policies: `Link` (μ, eq. (3)), `Discount` (the weights of V_t and eq. (5)), `Radius` (α_t),
-/// `Pool` (the candidate set). Satisfies `preference_learner`.
+/// `Pool` (the candidate set). Satisfies `preference_learner`; `dpb::save` and `dpb::load`
+/// (dpb/io/learner_state.hpp) keep and restore it bit-exactly.
+///
+///     dpb::discounted_bandit bandit(dpb::pair_pool::halves(phi), dpb::geometric_discount{0.99});
+///     for (int round = 0; round < 40; ++round) {
+///       std::vector<dpb::query> batch = bandit.ask(10);     // eq. (4)
+///       bandit.tell(batch, answers_of_the_person(batch));   // V_t and eq. (5)
+///     }
+///     Eigen::VectorXd w = bandit.theta_hat();
 template <link_function Link = logistic_link, discount_scheme Discount = geometric_discount,
           confidence_radius Radius = theorem1_radius, query_pool Pool = pair_pool>
 class preference_bandit {
@@ -190,7 +77,7 @@ class preference_bandit {
         options_(validated(options)), link_(std::move(link)), d_(pool_.dim()),
         D_(options_.D ? *options_.D : largest_norm(pool_.candidates())),
         c_mu_(options_.c_mu ? *options_.c_mu : link_.min_slope(options_.S * D_)),
-        window_(exact_window(discount_, options_)), history_(d_), design_(d_, options_.lambda, discount_),
+        exact_answers_(exact_window(discount_, options_)), history_(d_), design_(d_, options_.lambda, discount_),
         estimator_(link_, options_.lambda, options_.S), theta_(Eigen::VectorXd::Zero(d_)) {
     if (d_ < 1 || pool_.size() < 1)
       detail::fail(who, "the pool is ", d_, "x", pool_.size(), " but must not be empty");
@@ -203,33 +90,18 @@ class preference_bandit {
   /// The top-b queries by eq. (4), best first; ties go to the lower pool index.
   /// Calls `pool().refresh()` first, so a resampling pool offers fresh candidates.
   std::vector<query> ask(Eigen::Index b) {
+    constexpr const char* where = "dpb::preference_bandit::ask";
     pool_.refresh();
     const Eigen::Index k = pool_.size();
-    if (b < 1 || b > k) detail::fail("dpb::preference_bandit::ask", "b = ", b, " must be in [1, K = ", k, "]");
+    if (b < 1 || b > k) detail::fail(where, "b = ", b, " must be in [1, K = ", k, "]");
     const Eigen::MatrixXd& x = pool_.candidates();
-    if (x.rows() != d_)
-      detail::fail("dpb::preference_bandit::ask", "the pool's candidates have ", x.rows(), " rows but d = ", d_);
+    if (x.rows() != d_) detail::fail(where, "the pool's candidates have ", x.rows(), " rows but d = ", d_);
     const double a = alpha();
-    factor(design_.cholesky());
-
-    // Eq. (4) tile by tile, the dimension fixed at compile time where it is small.
-    top_.clear();
-    switch (d_) {
-      case 1: score_all<1>(x, a, b); break;
-      case 2: score_all<2>(x, a, b); break;
-      case 3: score_all<3>(x, a, b); break;
-      case 4: score_all<4>(x, a, b); break;
-      case 5: score_all<5>(x, a, b); break;
-      case 6: score_all<6>(x, a, b); break;
-      case 7: score_all<7>(x, a, b); break;
-      case 8: score_all<8>(x, a, b); break;
-      default: score_all<0>(x, a, b); break;
-    }
-    std::sort_heap(top_.begin(), top_.end(), better);
+    const auto& top = ranking_.select(where, x, design_.cholesky(), theta_, a, b);
 
     std::vector<query> out;
-    out.reserve(top_.size());
-    for (const auto& [score, exploit, j] : top_) {
+    out.reserve(top.size());
+    for (const auto& [score, exploit, j] : top) {
       query q;
       q.index = j;
       q.x = x.col(j);
@@ -270,6 +142,7 @@ class preference_bandit {
   Eigen::Index dim() const noexcept { return d_; }
   std::size_t effective_memory() const { return discount_.effective_memory(); }
   double c_mu() const noexcept { return c_mu_; }
+  /// The bound D on ‖X‖ of Assumption 1 (the largest ‖X‖ of the pool unless given).
   double D() const noexcept { return D_; }
   const bandit_options& options() const noexcept { return options_; }
   const Pool& pool() const noexcept { return pool_; }
@@ -278,107 +151,46 @@ class preference_bandit {
   /// The observations that still carry weight (oldest first).
   const observation_history& history() const noexcept { return history_; }
   /// How many of the newest answers eq. (5) sums one by one (see `bandit_options::exact_answers`).
-  std::size_t exact_answers() const noexcept { return std::size_t(window_); }
-  /// The Taylor model of the older answers that eq. (5) adds (empty while there are none).
-  const quadratic_term& modelled_answers() const noexcept { return folded_terms_; }
+  std::size_t exact_answers() const noexcept { return std::size_t(exact_answers_); }
+  /// The model of the aged answers that eq. (5) adds (empty while there are none).
+  const aged_answer_model& aged_answers() const noexcept { return aged_model_; }
 
-  /// Writes the whole learner state (format: docs/state-format.md). A learner built with the same
-  /// pool and policies that `load`s it continues bit-identically.
-  void save(std::ostream& out) const {
-    io::state_writer w("preference_bandit");
-    w.field("dim", d_);
-    w.field("pool_size", pool_.size());
-    w.field("round", t_);
-    w.real("lambda", options_.lambda);
-    w.real("delta", options_.delta);
-    w.real("S", options_.S);
-    w.real("D", D_);
-    w.real("c_mu", c_mu_);
-    w.real("multiplier", multiplier_);
-    w.reals("theta", theta_);
-    w.reals("design", design_.matrix().reshaped());
-    w.field("history", history_.size());
-    for (Eigen::Index s = 0; s < history_.size(); ++s) {
-      w.reals("x", history_.queries().col(s));
-      w.real("r", history_.labels()(s));
-    }
-    w.field("modelled", folded_);
-    if (!folded_terms_.empty()) {
-      w.reals("model_b", folded_terms_.b);
-      w.reals("model_Q", folded_terms_.Q.reshaped());
-      w.real("model_scale", folded_terms_.scale);
-    }
-    if constexpr (requires(const Pool& p, std::ostream& o) { p.save_state(o); }) {
-      std::ostringstream pool_state;
-      pool_.save_state(pool_state);
-      w.text("pool", pool_state.str());
-    }
-    w.finish(out);
-  }
+  /// The name of this learner's saved state (docs/formats/state.md).
+  static constexpr std::string_view state_kind = "preference_bandit";
 
-  /// Restores a state written by `save`. Throws dpb::format_error for a truncated, corrupt or
-  /// other-version state, and dpb::invalid_argument when it belongs to a different learner
-  /// (dimension, pool size or options differ). On error the learner is unchanged.
-  void load(std::istream& in) {
-    constexpr const char* where = "dpb::preference_bandit::load";
-    io::state_reader r(in, "preference_bandit");
-    const auto dim = r.integer("dim");
-    const auto k = r.integer("pool_size");
-    if (dim != d_ || k != pool_.size())
-      detail::fail(where, "the state is for d = ", dim, ", K = ", k, " but this learner has d = ", d_, ", K = ",
-                   pool_.size());
-    const auto t = static_cast<std::size_t>(r.integer("round"));
-    const double lambda = r.real("lambda"), delta = r.real("delta"), S = r.real("S"), D = r.real("D"),
-                 c_mu = r.real("c_mu");
-    if (lambda != options_.lambda || delta != options_.delta || S != options_.S || D != D_ || c_mu != c_mu_)
-      detail::fail(where, "the state was saved with lambda = ", lambda, ", delta = ", delta, ", S = ", S,
-                   ", D = ", D, ", c_mu = ", c_mu, "; this learner has ", options_.lambda, ", ", options_.delta,
-                   ", ", options_.S, ", ", D_, ", ", c_mu_);
-    const double multiplier = r.real("multiplier");
-    const Eigen::VectorXd theta = r.reals("theta", d_);
-    Eigen::MatrixXd v = r.reals("design", d_ * d_).reshaped(d_, d_);
-    const auto n = r.integer("history");
-    observation_history history(d_);
-    for (Eigen::Index s = 0; s < n; ++s) {
-      const Eigen::VectorXd x = r.reals("x", d_);
-      history.push(x, r.real("r"));
-    }
-    const auto modelled = r.integer("modelled");
-    if (modelled != std::max<Eigen::Index>(0, n - window_))
-      detail::fail(where, "the state models ", modelled, " of its ", n, " answers but this learner sums the newest ",
-                   window_, " exactly (bandit_options::exact_answers differs)");
-    quadratic_term model;
-    if (modelled > 0) {
-      model.b = r.reals("model_b", d_);
-      model.Q = r.reals("model_Q", d_ * d_).reshaped(d_, d_);
-      model.scale = r.real("model_scale");
-    }
-    Pool pool = pool_;
-    if constexpr (requires(Pool& p, std::istream& i) { p.load_state(i); }) {
-      std::istringstream pool_state(r.text("pool"));
-      pool.load_state(pool_state);
-    }
-    r.finish();
-    pool_ = std::move(pool);
-    t_ = t;
-    multiplier_ = multiplier;
-    theta_ = theta;
-    design_.assign(std::move(v));
-    history_ = std::move(history);
-    folded_ = modelled;
-    folded_terms_ = std::move(model);
-    warm_ = false;
-    if constexpr (detail::geometric_weights<Discount>) {
-      if (history_.size() > 0) {  // what the last solve left, recomputed: the learner continues bit-identically
-        fill_weights();
-        estimator_.evaluate(summed_queries(), summed_labels(), weights_, theta_, solve_scratch_, folded_terms_);
-        keep_derivatives();
-      }
-    }
+  /// Writes the state to, or reads it from, an archive of dpb/io/state_format.hpp; use
+  /// `dpb::save` and `dpb::load`. The options and the pool's size must match the saved ones
+  /// (dpb::invalid_argument otherwise); the policies are not stored: load into a learner built
+  /// with the same ones. Loading checks every value (dpb::format_error) and recomputes what the
+  /// last solve left, so a loaded learner continues bit-identically.
+  template <class Archive>
+  void serialize(Archive& ar) {
+    ar.check("d", d_);
+    ar.check("K", pool_.size());
+    ar.check("lambda", options_.lambda);
+    ar.check("delta", options_.delta);
+    ar.check("S", options_.S);
+    ar.check("D", D_);
+    ar.check("c_mu", c_mu_);
+    ar.check("exact_answers", exact_answers_);
+    ar.value("round", t_);
+    ar.value("theta", theta_);
+    ar.value("multiplier", multiplier_);
+    Eigen::MatrixXd v = design_.matrix();
+    ar.value("design", v);
+    ar.object("answers", history_);
+    ar.value("aged", aged_);
+    ar.value("aged_b", aged_model_.b);
+    ar.value("aged_Q", aged_model_.Q);
+    ar.value("aged_scale", aged_model_.scale);
+    ar.object("pool", pool_);
+    if constexpr (Archive::loading) restored(std::move(v));
   }
 
  private:
   static constexpr const char* who = "dpb::preference_bandit";
+  static constexpr bool geometric = geometric_discount_scheme<Discount>;
+  static constexpr Eigen::Index every_answer = std::numeric_limits<Eigen::Index>::max();
 
   static bandit_options validated(const bandit_options& o) {
     if (!(o.lambda > 0.0) || !std::isfinite(o.lambda)) detail::fail(who, "lambda = ", o.lambda, " must be finite and > 0");
@@ -392,25 +204,26 @@ class preference_bandit {
     return o;
   }
 
-  /// The first age a at which decay^a < 10⁻⁴: the default of `bandit_options::exact_answers`.
-  static std::size_t modelled_age(double decay) {
-    return static_cast<std::size_t>(std::ceil(std::log(1e-4) / std::log(decay)));
+  /// The factor of the weights, 1 for a discount that is not geometric.
+  static double decay_of(const Discount& discount) {
+    if constexpr (geometric) return discount.decay();
+    else return 1.0;
   }
 
-  /// The newest answers eq. (5) sums one by one (`bandit_options::exact_answers`).
+  /// The newest answers eq. (5) sums one by one (`bandit_options::exact_answers`); by default
+  /// the first age a at which decay^a < 10⁻⁴.
   static Eigen::Index exact_window(const Discount& discount, const bandit_options& o) {
-    constexpr auto all = std::numeric_limits<Eigen::Index>::max();
-    double decay = 1.0;
-    if constexpr (detail::geometric_weights<Discount>) decay = discount.decay();
+    const double decay = decay_of(discount);
     if (!(decay < 1.0)) {
       if (o.exact_answers)
         detail::fail(who, "exact_answers = ", *o.exact_answers,
                      " needs a discount with decay < 1 (this one keeps every weight, so a model of old answers would "
                      "never fade)");
-      return all;
+      return every_answer;
     }
-    const std::size_t n = o.exact_answers ? *o.exact_answers : modelled_age(decay);
-    return n >= std::size_t(all) ? all : Eigen::Index(n);
+    const std::size_t n = o.exact_answers ? *o.exact_answers
+                                          : static_cast<std::size_t>(std::ceil(std::log(1e-4) / std::log(decay)));
+    return n >= std::size_t(every_answer) ? every_answer : Eigen::Index(n);
   }
 
   static double largest_norm(const Eigen::MatrixXd& x) {
@@ -426,71 +239,54 @@ class preference_bandit {
     if (expires) {
       expired_ = history_.queries().col(0);
       history_.pop_oldest();
-      if (folded_ > 0) --folded_;  // it was modelled; its model term weighs below 1e-16 and stays
+      if (aged_ > 0) --aged_;  // it was aged; its part of the model weighs below 1e-16 and stays
     }
     design_.add(x, expires ? &expired_ : nullptr, history_);
     return expires;
   }
 
-  /// Re-solves eq. (5) over the history after `m` new answers (`expired`: some observation
-  /// left at the horizon), warm-started.
+  /// Eq. (5) after m new answers (`expired`: some observation left at the horizon): the answers
+  /// that aged join the model, then projected Newton from the predicted start.
   ///
   /// With weights decay^age the new objective is the old one with its data part scaled by
-  /// decay^m, plus the m new terms (and minus the expired ones, negligible when decay < 1: they
-  /// weigh below 1e-16). So the gradient and Hessian at θ̂ follow from those the last solve left
-  /// (kept in `warm_gradient_`, `warm_hessian_`) and the m new observations alone, and the
-  /// start is the Newton point they give: the first Newton step at O(m d²) rather than a pass
-  /// over the history. The solution is eq. (5)'s whatever the start; the start saves one pass.
-  ///
-  /// Answers that age past `window_` are modelled first (see `model_aged`); at θ̂ the model has
-  /// the same gradient and Hessian as the terms it replaces, so the predicted start is unchanged.
+  /// decay^m, plus the m new terms (minus the expired ones, below 1e-16 when decay < 1), so the
+  /// Newton point predicted from the last solve's gradient and Hessian and the new answers alone
+  /// (`discounted_mle::predicted_start`) saves the first pass over the history. At θ̂ the model
+  /// of the aged answers has the gradient and Hessian of the terms it replaces, so ageing does
+  /// not change the prediction. The solution is eq. (5)'s whatever the start.
   void refit(Eigen::Index m, bool expired) {
-    model_aged(m);
-    const Eigen::Index n = history_.size() - folded_;
+    if (exact_answers_ != every_answer) age_answers(m);
     fill_weights();
     Eigen::VectorXd start = theta_;
-    if constexpr (detail::geometric_weights<Discount>) {
-      if (warm_ && m <= n && (discount_.decay() < 1.0 || !expired)) start = predicted_start(m);
+    if constexpr (geometric) {
+      if (warm_ && m <= exact_count() && (discount_.decay() < 1.0 || !expired))
+        start = estimator_.predicted_start(theta_, warm_gradient_, warm_hessian_,
+                                           repeated_product(discount_.decay(), m), summed_queries().rightCols(m),
+                                           summed_labels().tail(m), weights_.tail(m));
     }
-    const mle_result fit =
-        estimator_.solve(summed_queries(), summed_labels(), weights_, start, solve_scratch_, folded_terms_);
+    const mle_result fit = estimator_.solve(summed_queries(), summed_labels(), weights_, start, scratch_, aged_model_);
     theta_ = fit.theta;
     multiplier_ = fit.multiplier;
     keep_derivatives();
   }
 
-  /// The answers eq. (5) sums one by one: the newest history_.size() − folded_.
-  auto summed_queries() const { return history_.queries().rightCols(history_.size() - folded_); }
-  auto summed_labels() const { return history_.labels().tail(history_.size() - folded_); }
+  /// The answers eq. (5) sums one by one: the newest history_.size() − aged_.
+  Eigen::Index exact_count() const noexcept { return history_.size() - aged_; }
+  auto summed_queries() const { return history_.queries().rightCols(exact_count()); }
+  auto summed_labels() const { return history_.labels().tail(exact_count()); }
 
-  /// After m more rounds: the model of the older answers is discounted by decay^m, and each
-  /// answer now older than `window_` joins it as the second-order Taylor model of its term
-  /// w [m(Xᵀθ) − R Xᵀθ] at θ̂ (z = Xᵀθ̂, c = w(μ(z) − R), h = w μ̇(z)):
-  /// b += (c − h z) X, Q += h X Xᵀ, so that the model's gradient is b + Qθ.
-  /// Only a discount with decay < 1 has a finite window_ (see `exact_window`).
-  void model_aged(Eigen::Index m) {
-    if constexpr (detail::geometric_weights<Discount>) {
-      if (window_ != std::numeric_limits<Eigen::Index>::max()) model_aged_by(m, discount_.decay());
-    }
-  }
-
-  void model_aged_by(Eigen::Index m, double decay) {
-    const Eigen::Index n = history_.size(), first_summed = std::max<Eigen::Index>(0, n - window_);
-    if (first_summed == folded_ && folded_terms_.empty()) return;
-    if (folded_terms_.empty()) folded_terms_ = quadratic_term::zero(d_);
-    const double scale = repeated_product(decay, m);
-    folded_terms_.b *= scale;
-    folded_terms_.Q *= scale;
-    folded_terms_.scale *= scale;
-    for (Eigen::Index s = folded_; s < first_summed; ++s) {
-      const auto x = history_.queries().col(s);
-      const double w = std::pow(decay, double(n - 1 - s));
-      const double z = x.dot(theta_), c = w * (link_.mean(z) - history_.labels()(s)), h = w * link_.slope(z);
-      folded_terms_.b.noalias() += (c - h * z) * x;
-      folded_terms_.Q.noalias() += h * x * x.transpose();
-      folded_terms_.scale += w * x.norm();
-    }
-    folded_ = first_summed;
+  /// After m more rounds the model of the aged answers is discounted by decay^m, and each answer
+  /// now older than `exact_answers_` joins it (`discounted_mle::age`) at the current θ̂.
+  void age_answers(Eigen::Index m) {
+    const double decay = decay_of(discount_);
+    const Eigen::Index n = history_.size(), first_exact = std::max<Eigen::Index>(0, n - exact_answers_);
+    if (first_exact == aged_ && aged_model_.empty()) return;
+    if (aged_model_.empty()) aged_model_ = aged_answer_model::zero(d_);
+    aged_model_.discount(repeated_product(decay, m));
+    for (Eigen::Index s = aged_; s < first_exact; ++s)
+      estimator_.age(aged_model_, history_.queries().col(s), history_.labels()(s), std::pow(decay, double(n - 1 - s)),
+                     theta_);
+    aged_ = first_exact;
   }
 
   /// f^m by m multiplications, rounded as m rounds of the recursive updates are.
@@ -502,9 +298,9 @@ class preference_bandit {
 
   /// weights_(s) = w(age of summed answer s), oldest first.
   void fill_weights() {
-    const Eigen::Index n = history_.size() - folded_;
+    const Eigen::Index n = exact_count();
     weights_.resize(n);
-    if constexpr (detail::geometric_weights<Discount>) {  // decay^age by recurrence, as V_t is built
+    if constexpr (geometric) {  // decay^age by recurrence, as V_t is built
       double w = 1.0;
       for (Eigen::Index s = n - 1; s >= 0; --s, w *= discount_.decay()) weights_(s) = w;
     } else {
@@ -514,108 +310,47 @@ class preference_bandit {
 
   /// After a solve (or a load), the gradient and Hessian of eq. (5) at θ̂ for the next start.
   void keep_derivatives() {
-    if constexpr (detail::geometric_weights<Discount>) {
-      warm_gradient_ = solve_scratch_.gradient();
-      warm_hessian_ = estimator_.hessian(summed_queries(), solve_scratch_, folded_terms_);
+    if constexpr (geometric) {
+      warm_gradient_ = scratch_.gradient();
+      warm_hessian_ = estimator_.hessian(summed_queries(), scratch_, aged_model_);
       warm_ = true;
     }
   }
 
-  /// The Newton point at θ̂ of the objective after the m newest observations (see `refit`);
-  /// weights_ covers the summed answers, the newest last.
-  Eigen::VectorXd predicted_start(Eigen::Index m) const {
-    const double scale = repeated_product(discount_.decay(), m);
-    const double lambda = options_.lambda;
-    Eigen::VectorXd g = scale * (warm_gradient_ - lambda * theta_) + lambda * theta_;
-    Eigen::MatrixXd h = scale * warm_hessian_;
-    h.diagonal().array() += (1.0 - scale) * lambda;
-    for (Eigen::Index a = 0; a < m; ++a) {
-      const Eigen::Index s = history_.size() - 1 - a;
-      const auto x = history_.queries().col(s);
-      const double z = x.dot(theta_), w = weights_(weights_.size() - 1 - a);
-      g += w * (link_.mean(z) - history_.labels()(s)) * x;
-      h.noalias() += (w * link_.slope(z)) * x * x.transpose();
-    }
-    const Eigen::LLT<Eigen::MatrixXd> llt(h);
-    if (llt.info() != Eigen::Success) return theta_;
-    return theta_ - llt.solve(g);
-  }
-
-  /// V_t = LLᵀ as the tile kernels read it: the strictly lower rows of L packed (row i at
-  /// offset i(i − 1)/2) and the reciprocals of its diagonal.
-  void factor(const Eigen::LLT<Eigen::MatrixXd>& llt) {
-    const Eigen::MatrixXd& l = llt.matrixLLT();  // L in the lower triangle
-    lower_.resize(std::size_t(d_ * (d_ - 1) / 2));
-    inv_diag_.resize(std::size_t(d_));
-    for (Eigen::Index i = 0; i < d_; ++i) {
-      inv_diag_[std::size_t(i)] = 1.0 / l(i, i);
-      for (Eigen::Index k = 0; k < i; ++k) lower_[std::size_t(i * (i - 1) / 2 + k)] = l(i, k);
-    }
-  }
-
-  /// Eq. (4) over every candidate into the top-b heap, by `detail::ucb_scan`: a tile that cannot
-  /// beat τ, the worst kept score lowered by a relative 1e-10 (far above rounding, so no
-  /// candidate that would enter is lost), costs no square root; in the others only the lanes
-  /// that may enter get their exact score. The last, partial tile is zero-padded so it goes
-  /// through the same arithmetic.
-  template <int D>
-  void score_all(const Eigen::MatrixXd& x, double alpha, Eigen::Index b) {
-    constexpr Eigen::Index w = detail::ucb_lanes;
-    const Eigen::Index k = x.cols(), full = k / w;
-    const double alpha2 = alpha * alpha;
-    double tau = -std::numeric_limits<double>::infinity(), guard = 0.0;
-    auto scan = [&](const double* first, Eigen::Index tiles, Eigen::Index j0, Eigen::Index n) {
-      auto contend = [&](Eigen::Index t, const double* e, const double* q) {
-        for (Eigen::Index l = 0; l < std::min(w, n - t * w); ++l) {
-          const double exploit = std::abs(e[l]), r = tau - exploit;
-          if (alpha2 * q[l] < r * std::abs(r)) continue;  // this lane cannot enter
-          const double s = exploit + alpha * std::sqrt(q[l]);
-          if (!std::isfinite(s)) non_finite(j0 + t * w + l, s);
-          offer(b, {s, exploit, j0 + t * w + l});
-          if (static_cast<Eigen::Index>(top_.size()) == b) tau = top_.front().score * (1.0 - 1e-10);
-        }
-        return tau;
-      };
-      guard += detail::ucb_scan<D>(d_, first, tiles, lower_.data(), inv_diag_.data(), theta_.data(), alpha2, tau,
-                                   contend);
-    };
-    scan(x.data(), full, 0, full * w);
-    if (full * w < k) {
-      tail_.setZero(d_, w);
-      tail_.leftCols(k - full * w) = x.rightCols(k - full * w);
-      scan(tail_.data(), 1, full * w, k - full * w);
-    }
-    if (!std::isfinite(guard)) {  // a non-finite candidate, or only a sum that overflowed
-      const auto l = design_.cholesky().matrixL();
-      for (Eigen::Index j = 0; j < k; ++j) {
-        const double s = std::abs(x.col(j).dot(theta_)) + alpha * l.solve(x.col(j)).norm();
-        if (!std::isfinite(s)) non_finite(j, s);
+  /// The checks of a loaded state, then what the last solve left, recomputed.
+  void restored(Eigen::MatrixXd v) {
+    constexpr const char* where = "dpb::preference_bandit::load";
+    const Eigen::Index n = history_.size();
+    if (history_.dim() != d_) detail::fail_format(where, "the answers have dimension ", history_.dim(), ", not d = ", d_);
+    if (t_ < std::size_t(n)) detail::fail_format(where, "round = ", t_, " is below the ", n, " answers kept");
+    for (Eigen::Index s = 0; s < n; ++s)
+      if (history_.labels()(s) != 0.0 && history_.labels()(s) != 1.0)
+        detail::fail_format(where, "answer ", s, " has label ", history_.labels()(s), ", not 0 or 1");
+    if (theta_.size() != d_ || !theta_.allFinite() || theta_.norm() > options_.S * (1.0 + 1e-12))
+      detail::fail_format(where, "theta must hold d = ", d_, " finite entries with norm <= S = ", options_.S);
+    if (!(multiplier_ >= 0.0) || !std::isfinite(multiplier_))
+      detail::fail_format(where, "multiplier = ", multiplier_, " must be finite and >= 0");
+    if (v.rows() != d_ || v.cols() != d_ || !v.allFinite() || (v - v.transpose()).norm() > 1e-12 * v.norm() ||
+        Eigen::LLT<Eigen::MatrixXd>(v).info() != Eigen::Success)
+      detail::fail_format(where, "design must be a finite symmetric positive-definite ", d_, "x", d_, " matrix");
+    if (aged_ != std::max<Eigen::Index>(0, n - exact_answers_))
+      detail::fail_format(where, "aged = ", aged_, " does not fit ", n, " answers with exact_answers = ", exact_answers_);
+    const bool model = aged_model_.b.size() != 0;
+    if (model && (aged_model_.b.size() != d_ || aged_model_.Q.rows() != d_ || aged_model_.Q.cols() != d_ ||
+                  !aged_model_.b.allFinite() || !aged_model_.Q.allFinite() || !(aged_model_.scale >= 0.0) ||
+                  !std::isfinite(aged_model_.scale)))
+      detail::fail_format(where, "the aged answers' model must be d = ", d_, " finite entries, a ", d_, "x", d_,
+                          " matrix and a finite scale >= 0");
+    if (!model && (aged_model_.Q.size() != 0 || aged_model_.scale != 0.0 || aged_ > 0))
+      detail::fail_format(where, "the aged answers' model is empty but aged = ", aged_);
+    design_.assign(std::move(v));
+    warm_ = false;
+    if constexpr (geometric) {
+      if (n > 0) {  // the learner continues bit-identically
+        fill_weights();
+        estimator_.evaluate(summed_queries(), summed_labels(), weights_, theta_, scratch_, aged_model_);
+        keep_derivatives();
       }
-    }
-  }
-
-  [[noreturn]] static void non_finite(Eigen::Index j, double s) {
-    detail::fail("dpb::preference_bandit::ask", "candidate ", j, " has score ", s, " (non-finite entries in the pool?)");
-  }
-
-  struct scored {
-    double score;
-    double exploit;
-    Eigen::Index index;
-  };
-  /// Strict order of the ranking: higher score first, then the lower index.
-  static bool better(const scored& l, const scored& r) noexcept {
-    return l.score > r.score || (l.score == r.score && l.index < r.index);
-  }
-  /// Keeps the b best offers in a heap whose top is the worst kept.
-  void offer(Eigen::Index b, scored s) {
-    if (static_cast<Eigen::Index>(top_.size()) < b) {
-      top_.push_back(s);
-      std::push_heap(top_.begin(), top_.end(), better);
-    } else if (better(s, top_.front())) {
-      std::pop_heap(top_.begin(), top_.end(), better);
-      top_.back() = s;
-      std::push_heap(top_.begin(), top_.end(), better);
     }
   }
 
@@ -628,23 +363,20 @@ class preference_bandit {
   double D_;
   double c_mu_;
   std::size_t t_ = 0;
-  Eigen::Index window_;  // answers summed one by one in eq. (5); max(): all
+  Eigen::Index exact_answers_;  // answers summed one by one in eq. (5); every_answer: all
   observation_history history_;
   design_matrix<Discount> design_;
   discounted_mle<Link> estimator_;
   Eigen::VectorXd theta_;
   double multiplier_ = 0.0;
-  // The oldest folded_ answers of history_ enter eq. (5) through folded_terms_ (see model_aged).
-  Eigen::Index folded_ = 0;
-  quadratic_term folded_terms_;
-  // Scratch reused across calls, so ask allocates nothing per candidate.
-  std::vector<scored> top_;
-  std::vector<double> lower_;
-  std::vector<double> inv_diag_;
-  Eigen::MatrixXd tail_;
+  // The oldest aged_ answers of history_ enter eq. (5) through aged_model_ (see age_answers).
+  Eigen::Index aged_ = 0;
+  aged_answer_model aged_model_;
+  // Scratch reused across calls, so neither ask nor tell allocates per candidate or answer.
+  detail::ucb_top_b ranking_;
   Eigen::VectorXd expired_;
   Eigen::VectorXd weights_;
-  typename discounted_mle<Link>::workspace solve_scratch_;
+  typename discounted_mle<Link>::workspace scratch_;
   // Gradient and Hessian of eq. (5) at θ̂ over the current history, for the next warm start.
   bool warm_ = false;
   Eigen::VectorXd warm_gradient_;

@@ -2,6 +2,7 @@
 /// \file
 /// Ranking helpers shared by the batch rules: the n best scores with a deterministic tie-break.
 
+#include <dpb/core/detail/rank_order.hpp>
 #include <dpb/core/error.hpp>
 
 #include <Eigen/Core>
@@ -18,9 +19,7 @@ namespace dpb::detail {
 inline std::vector<Eigen::Index> top_indices(const Eigen::Ref<const Eigen::VectorXd>& score, Eigen::Index n) {
   std::vector<Eigen::Index> idx(static_cast<std::size_t>(score.size()));
   for (Eigen::Index i = 0; i < score.size(); ++i) idx[static_cast<std::size_t>(i)] = i;
-  const auto better = [&](Eigen::Index l, Eigen::Index r) {
-    return score(l) > score(r) || (score(l) == score(r) && l < r);
-  };
+  const auto better = [&](Eigen::Index l, Eigen::Index r) { return ranks_before(score(l), l, score(r), r); };
   std::partial_sort(idx.begin(), idx.begin() + n, idx.end(), better);
   idx.resize(static_cast<std::size_t>(n));
   return idx;

@@ -2,10 +2,13 @@
 /// \file
 /// `dpb::observation_history`: the answered queries that still carry weight, newest last.
 
+#include <dpb/core/error.hpp>
+
 #include <Eigen/Core>
 
 #include <algorithm>
 #include <cstddef>
+#include <utility>
 
 namespace dpb {
 
@@ -41,6 +44,28 @@ class observation_history {
   }
 
   void clear() noexcept { begin_ = end_ = 0; }
+
+  /// Writes X and R to, or reads them from, an archive of dpb/io/state_format.hpp (used by the
+  /// learners' `serialize`). Reading refuses X of another dimension, a count mismatch or a
+  /// non-finite entry with dpb::format_error; what the labels may be is the learner's to check.
+  template <class Archive>
+  void serialize(Archive& ar) {
+    Eigen::MatrixXd x = queries();
+    Eigen::VectorXd r = labels();
+    ar.value("queries", x);
+    ar.value("labels", r);
+    if constexpr (Archive::loading) {
+      constexpr const char* where = "dpb::observation_history::serialize";
+      if (x.rows() != dim() && x.cols() > 0)
+        throw format_error(detail::message(where, "the queries have ", x.rows(), " rows but d = ", dim()));
+      if (r.size() != x.cols())
+        throw format_error(detail::message(where, r.size(), " labels for ", x.cols(), " queries"));
+      if (!x.allFinite() || !r.allFinite()) throw format_error(detail::message(where, "a non-finite query or label"));
+      observation_history loaded(dim());
+      for (Eigen::Index s = 0; s < x.cols(); ++s) loaded.push(x.col(s), r(s));
+      *this = std::move(loaded);
+    }
+  }
 
  private:
   void make_room() {

@@ -3,6 +3,7 @@
 /// `dpb::discounted_mle`: the discounted penalised maximum-likelihood estimate of eq. (5).
 
 #include <dpb/core/concepts.hpp>
+#include <dpb/core/detail/observation_kernels.hpp>
 #include <dpb/core/error.hpp>
 
 #include <Eigen/Cholesky>
@@ -27,18 +28,31 @@ struct mle_result {
   bool on_boundary = false; ///< ‖θ̂‖ = S with ν > 0
 };
 
-/// A convex quadratic bᵀθ + ½ θᵀQθ added to eq. (5): the second-order model of observations
-/// that are no longer summed one by one (see `preference_bandit`'s `bandit_options::exact_answers`).
-/// Q is symmetric positive semi-definite; `scale` is their Σ_s w_s ‖X_s‖, which enters the
-/// stopping test as the observations themselves would.
-struct quadratic_term {
+/// The aged answers of eq. (5): the answers no longer summed one by one (older than
+/// `bandit_options::exact_answers`), each replaced by the second-order Taylor model of its term
+/// at the θ̂ of the round it aged, and summed into one convex quadratic bᵀθ + ½ θᵀQθ, discounted
+/// on like the answers. Q is symmetric positive semi-definite; `scale` is their Σ_s w_s ‖X_s‖,
+/// which enters the stopping test as the answers themselves would. Empty (b of size 0) while
+/// there are none. docs/theory.md bounds its effect on θ̂.
+///
+///     dpb::aged_answer_model aged = dpb::aged_answer_model::zero(d);
+///     aged.discount(0.99);                       // one round later
+///     mle.age(aged, x, r, w, theta_hat);         // one more answer ages (dpb::discounted_mle::age)
+///     mle.solve(x_exact, r_exact, w_exact, theta_hat, scratch, aged);
+struct aged_answer_model {
   Eigen::VectorXd b;  ///< linear coefficient (d)
   Eigen::MatrixXd Q;  ///< Hessian (d×d)
   double scale = 0.0;
 
-  /// The zero term in dimension d.
-  static quadratic_term zero(Eigen::Index d) { return {Eigen::VectorXd::Zero(d), Eigen::MatrixXd::Zero(d, d), 0.0}; }
+  /// The model of no answer in dimension d.
+  static aged_answer_model zero(Eigen::Index d) { return {Eigen::VectorXd::Zero(d), Eigen::MatrixXd::Zero(d, d), 0.0}; }
   bool empty() const noexcept { return b.size() == 0; }
+  /// Every aged answer's weight times `factor` (the discount of elapsed rounds).
+  void discount(double factor) {
+    b *= factor;
+    Q *= factor;
+    scale *= factor;
+  }
 };
 
 /// Eq. (5): θ̂ = argmin_{‖θ‖₂ ≤ S} Σ_s w_s [m(X_sᵀθ) − R_s X_sᵀθ] + (λ/2)‖θ‖²,
@@ -67,6 +81,48 @@ class discounted_mle {
     Eigen::ArrayXd c, h;
     derivatives(z, r, w, c, h);
     return x * c.matrix() + (lambda_ + nu) * theta;
+  }
+
+  /// One answer's term of eq. (5) at z = Xᵀθ: its gradient coefficient c = w (μ(z) − R) and
+  /// curvature h = w μ̇(z), so that the term's gradient is c X and its Hessian h X Xᵀ.
+  std::pair<double, double> term(double z, double r, double w) const {
+    return {w * (link_.mean(z) - r), w * link_.slope(z)};
+  }
+
+  /// Adds the answer (x, r) of weight w to the aged answers: the second-order Taylor model of its
+  /// term w [m(Xᵀθ) − R Xᵀθ] at θ (z = Xᵀθ): b += (c − h z) X, Q += h X Xᵀ, so the model's
+  /// gradient b + Qθ and Hessian Q equal the term's at θ.
+  template <class X>
+  void age(aged_answer_model& aged, const X& x, double r, double w, const Eigen::VectorXd& theta) const {
+    const double z = x.dot(theta);
+    const auto [c, h] = term(z, r, w);
+    aged.b.noalias() += (c - h * z) * x;
+    aged.Q.noalias() += h * x * x.transpose();
+    aged.scale += w * x.norm();
+  }
+
+  /// The Newton point at θ of eq. (5) after one more batch, from the gradient g and Hessian H
+  /// the last solve left at θ and the batch alone: with every old weight scaled by `decay` (the
+  /// discount of the batch's rounds) the data parts of g and H scale by it and the regulariser
+  /// stays, and the new answers (x_new, r_new, w_new) add their terms. Costs O(m d²) for m new
+  /// answers instead of a pass over every answer; θ itself when the predicted Hessian is not
+  /// positive definite.
+  template <class X, class R, class W>
+  Eigen::VectorXd predicted_start(const Eigen::VectorXd& theta, const Eigen::VectorXd& gradient,
+                                  const Eigen::MatrixXd& hessian, double decay, const X& x_new, const R& r_new,
+                                  const W& w_new) const {
+    Eigen::VectorXd g = decay * (gradient - lambda_ * theta) + lambda_ * theta;
+    Eigen::MatrixXd h = decay * hessian;
+    h.diagonal().array() += (1.0 - decay) * lambda_;
+    for (Eigen::Index a = x_new.cols() - 1; a >= 0; --a) {  // newest first
+      const auto x = x_new.col(a);
+      const auto [c, curvature] = term(x.dot(theta), r_new(a), w_new(a));
+      g += c * x;
+      h.noalias() += curvature * x * x.transpose();
+    }
+    const Eigen::LLT<Eigen::MatrixXd> llt(h);
+    if (llt.info() != Eigen::Success) return theta;
+    return theta - llt.solve(g);
   }
 
   /// Scratch of `solve`, sized on first use; a caller that solves repeatedly (the bandit, once
@@ -103,19 +159,19 @@ class discounted_mle {
   };
 
   /// One pass over the observations at θ into `ws`, as a solve that returned θ would leave it
-  /// (with `tail` added to eq. (5) when it is not empty).
+  /// (with `aged` added to eq. (5) when it is not empty).
   template <class X, class R, class W>
   void evaluate(const X& x, const R& r, const W& w, const Eigen::VectorXd& theta, workspace& ws,
-                const quadratic_term& tail = {}) const {
-    evaluate(x, r, w, theta, ws.here, tail);
+                const aged_answer_model& aged = {}) const {
+    evaluate(x, r, w, theta, ws.here, aged);
   }
 
-  /// The Hessian of eq. (5), X diag(w_s μ̇(X_sᵀθ)) Xᵀ + λI (+ Q of `tail`), at the point of the
+  /// The Hessian of eq. (5), X diag(w_s μ̇(X_sᵀθ)) Xᵀ + λI (+ Q of `aged`), at the point of the
   /// last pass in `ws`.
   template <class X>
-  Eigen::MatrixXd hessian(const X& x, workspace& ws, const quadratic_term& tail = {}) const {
+  Eigen::MatrixXd hessian(const X& x, workspace& ws, const aged_answer_model& aged = {}) const {
     Eigen::MatrixXd h;
-    full_hessian(x, ws.here, ws.weighted, tail, h);
+    full_hessian(x, ws.here, ws.weighted, aged, h);
     return h;
   }
 
@@ -139,15 +195,15 @@ class discounted_mle {
     return solve(x, r, w, start, scratch);
   }
 
-  /// The same with the caller's scratch, and `tail` (when not empty) added to eq. (5).
+  /// The same with the caller's scratch, and `aged` (when not empty) added to eq. (5).
   template <class X, class R, class W>
   mle_result solve(const X& x, const R& r, const W& w, const Eigen::VectorXd& start, workspace& ws,
-                   const quadratic_term& tail = {}) const {
+                   const aged_answer_model& aged = {}) const {
     const Eigen::Index d = start.size();
-    if (!tail.empty() && (tail.b.size() != d || tail.Q.rows() != d || tail.Q.cols() != d))
-      detail::fail("dpb::discounted_mle::solve", "the quadratic term is ", tail.b.size(), " + ", tail.Q.rows(), "x",
-                   tail.Q.cols(), " but d = ", d);
-    const double scale = 1.0 + weighted_norms(x, w, ws.norms) + (tail.empty() ? 0.0 : tail.scale);
+    if (!aged.empty() && (aged.b.size() != d || aged.Q.rows() != d || aged.Q.cols() != d))
+      detail::fail("dpb::discounted_mle::solve", "the aged answers' model is ", aged.b.size(), " + ", aged.Q.rows(), "x",
+                   aged.Q.cols(), " but d = ", d);
+    const double scale = 1.0 + detail::weighted_norms(x, w, ws.norms) + (aged.empty() ? 0.0 : aged.scale);
     const double tolerance = tolerance_ * scale;
     mle_result out;
     out.theta = start;
@@ -157,7 +213,7 @@ class discounted_mle {
     auto& target = ws.target;
     auto& hessian = ws.hessian;
     hessian.resize(d, d);
-    evaluate(x, r, w, out.theta, here, tail);
+    evaluate(x, r, w, out.theta, here, aged);
     double best = here.residual;
     for (int step = 0; step < 200; ++step) {
       if (here.residual <= tolerance) {
@@ -167,7 +223,7 @@ class discounted_mle {
         return out;
       }
 
-      full_hessian(x, here, ws.weighted, tail, hessian);
+      full_hessian(x, here, ws.weighted, aged, hessian);
 
       // The model minimiser over the ball.
       ws.llt.compute(hessian);
@@ -191,7 +247,7 @@ class discounted_mle {
         target = ws.eigen.eigenvectors() * (coef.array() / (lambda.array() + nu)).matrix();
       }
 
-      evaluate(x, r, w, target, trial, tail);
+      evaluate(x, r, w, target, trial, aged);
       if (trial.residual <= 0.5 * best) {  // the full step
         out.theta = target;
         std::swap(here, trial);
@@ -208,18 +264,18 @@ class discounted_mle {
       // Far from the solution: Armijo backtracking on eq. (5) along the step.
       ws.step = target - out.theta;
       const double slope = here.g.dot(ws.step);  // < 0: the model decreases along the step
-      const double f = objective_at(here.z, r, w, out.theta, tail);
-      double t = 1.0, f_next = objective_at(trial.z, r, w, target, tail);
+      const double f = objective_at(here.z, r, w, out.theta, aged);
+      double t = 1.0, f_next = objective_at(trial.z, r, w, target, aged);
       ws.next = target;
       while (f_next > f + 1e-4 * t * slope && t > 1e-10) {
         t *= 0.5;
         ws.next = out.theta + t * ws.step;
         ws.scratch.noalias() = x.transpose() * ws.next;
-        f_next = objective_at(ws.scratch, r, w, ws.next, tail);
+        f_next = objective_at(ws.scratch, r, w, ws.next, aged);
       }
       if (t <= 1e-10) throw numerical_error("dpb::discounted_mle: the line search found no decrease of eq. (5)");
       out.theta = ws.next;
-      evaluate(x, r, w, out.theta, here, tail);
+      evaluate(x, r, w, out.theta, here, aged);
       best = std::min(best, here.residual);
     }
     throw numerical_error("dpb::discounted_mle: projected Newton did not converge in 200 steps");
@@ -229,12 +285,12 @@ class discounted_mle {
   /// One pass over the observations at θ: z, c, h, the gradient and the KKT residual.
   template <class X, class R, class W>
   void evaluate(const X& x, const R& r, const W& w, const Eigen::VectorXd& theta, typename workspace::point& at,
-                const quadratic_term& tail) const {
-    margins(x, theta, at.z);
+                const aged_answer_model& aged) const {
+    detail::margins(x, theta, at.z);
     derivatives(at.z, r, w, at.c, at.h);
-    combine(x, at.c, at.g);
+    detail::combine(x, at.c, at.g);
     at.g += lambda_ * theta;
-    if (!tail.empty()) at.g += tail.b + tail.Q * theta;
+    if (!aged.empty()) at.g += aged.b + aged.Q * theta;
     if (!at.g.allFinite()) throw numerical_error("dpb::discounted_mle: the gradient of eq. (5) is not finite");
     at.nu = 0.0;
     at.residual = at.g.norm();
@@ -247,105 +303,10 @@ class discounted_mle {
   /// H = X diag(h) Xᵀ + λI + Q at the point `at`.
   template <class X>
   void full_hessian(const X& x, const typename workspace::point& at, Eigen::MatrixXd& weighted,
-                    const quadratic_term& tail, Eigen::MatrixXd& out) const {
-    weighted_gram(x, at.h, weighted, out);
+                    const aged_answer_model& aged, Eigen::MatrixXd& out) const {
+    detail::weighted_gram(x, at.h, weighted, out);
     out.diagonal().array() += lambda_;
-    if (!tail.empty()) out += tail.Q;
-  }
-
-  /// The dimension of X when it is stored as a contiguous column-major d×n block with 2 ≤ d ≤ 8
-  /// (as the bandit's history is), else 0: the small-d kernels below then apply.
-  template <class X>
-  static int packed_dim(const X& x) {
-    if constexpr (requires { x.data(); x.outerStride(); x.innerStride(); }) {
-      if (x.rows() >= 2 && x.rows() <= 8 && x.innerStride() == 1 && x.outerStride() == x.rows()) return int(x.rows());
-    }
-    return 0;
-  }
-
-  /// Calls f(std::integral_constant<int, D>) for the packed dimension D of X; false if there is none.
-  template <class X, class F>
-  static bool with_packed_dim(const X& x, F&& f) {
-    switch (packed_dim(x)) {
-      case 2: f(std::integral_constant<int, 2>{}); return true;
-      case 3: f(std::integral_constant<int, 3>{}); return true;
-      case 4: f(std::integral_constant<int, 4>{}); return true;
-      case 5: f(std::integral_constant<int, 5>{}); return true;
-      case 6: f(std::integral_constant<int, 6>{}); return true;
-      case 7: f(std::integral_constant<int, 7>{}); return true;
-      case 8: f(std::integral_constant<int, 8>{}); return true;
-      default: return false;
-    }
-  }
-
-  /// z = Xᵀθ. For small d one loop over the observations with θ in registers (a general
-  /// matrix–vector product pays per column for d = 4).
-  template <class X>
-  static void margins(const X& x, const Eigen::VectorXd& theta, Eigen::VectorXd& z) {
-    z.resize(x.cols());
-    const bool packed = with_packed_dim(x, [&](auto dim) {
-      constexpr int D = decltype(dim)::value;
-      double t[D];
-      for (int i = 0; i < D; ++i) t[i] = theta(i);
-      const double* p = x.data();
-      for (Eigen::Index s = 0; s < x.cols(); ++s, p += D) {
-        double a = 0.0;
-        for (int i = 0; i < D; ++i) a += p[i] * t[i];
-        z(s) = a;
-      }
-    });
-    if (!packed) z.noalias() = x.transpose() * theta;
-  }
-
-  /// Σ_s w_s ‖X_s‖ (`norms` is scratch), the scale of the stopping test.
-  template <class X, class W>
-  static double weighted_norms(const X& x, const W& w, Eigen::ArrayXd& norms) {
-    norms.resize(x.cols());
-    const bool packed = with_packed_dim(x, [&](auto dim) {
-      constexpr int D = decltype(dim)::value;
-      const double* p = x.data();
-      for (Eigen::Index s = 0; s < x.cols(); ++s, p += D) norms(s) = Eigen::Matrix<double, D, 1>::Map(p).squaredNorm();
-      norms = norms.sqrt();
-    });
-    if (!packed) norms = x.colwise().norm().transpose().array();
-    return (norms * w.array()).sum();
-  }
-
-  /// g = X c (the data part of the gradient), in one loop over the observations for small d.
-  template <class X>
-  static void combine(const X& x, const Eigen::ArrayXd& c, Eigen::VectorXd& g) {
-    g.resize(x.rows());
-    const bool packed = with_packed_dim(x, [&](auto dim) {
-      constexpr int D = decltype(dim)::value;
-      Eigen::Matrix<double, D, 1> a = Eigen::Matrix<double, D, 1>::Zero();
-      const double* p = x.data();
-      for (Eigen::Index s = 0; s < x.cols(); ++s, p += D) a.noalias() += c(s) * Eigen::Matrix<double, D, 1>::Map(p);
-      for (int i = 0; i < D; ++i) g(i) = a(i);  // element by element: GCC 12 misreads Eigen's packet copy of a small fixed-size object
-    });
-    if (!packed) g.noalias() = x * c.matrix();
-  }
-
-  /// H = X diag(h) Xᵀ. For small d one loop over the observations accumulating a fixed-size
-  /// d×d sum of outer products in registers; otherwise a matrix product (`weighted` is its scratch).
-  template <class X>
-  static void weighted_gram(const X& x, const Eigen::ArrayXd& h, Eigen::MatrixXd& weighted, Eigen::MatrixXd& out) {
-    out.resize(x.rows(), x.rows());
-    const bool packed = with_packed_dim(x, [&](auto dim) {
-      constexpr int D = decltype(dim)::value;
-      using vector = Eigen::Matrix<double, D, 1>;
-      Eigen::Matrix<double, D, D> a = Eigen::Matrix<double, D, D>::Zero();
-      const double* p = x.data();
-      for (Eigen::Index s = 0; s < x.cols(); ++s, p += D) {
-        const auto xs = vector::Map(p);
-        a.noalias() += (h(s) * xs) * xs.transpose();
-      }
-      for (int j = 0; j < D; ++j)
-        for (int i = 0; i < D; ++i) out(i, j) = a(i, j);
-    });
-    if (!packed) {
-      weighted = x * h.matrix().asDiagonal();
-      out.noalias() = weighted * x.transpose();
-    }
+    if (!aged.empty()) out += aged.Q;
   }
 
   /// c_s = w_s (μ(z_s) − R_s) and h_s = w_s μ̇(z_s); all at once where the link has a batch form.
@@ -368,12 +329,12 @@ class discounted_mle {
     }
   }
 
-  /// Objective of eq. (5) plus `tail` from z = Xᵀθ.
+  /// Objective of eq. (5) plus `aged` from z = Xᵀθ.
   template <class R, class W>
   double objective_at(const Eigen::VectorXd& z, const R& r, const W& w, const Eigen::VectorXd& theta,
-                      const quadratic_term& tail) const {
+                      const aged_answer_model& aged) const {
     double f = objective_at(z, r, w, theta);
-    if (!tail.empty()) f += tail.b.dot(theta) + 0.5 * theta.dot(tail.Q * theta);
+    if (!aged.empty()) f += aged.b.dot(theta) + 0.5 * theta.dot(aged.Q * theta);
     return f;
   }
 

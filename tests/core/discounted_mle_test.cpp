@@ -1,4 +1,4 @@
-#include <dpb/core/estimator.hpp>
+#include <dpb/core/discounted_mle.hpp>
 #include <dpb/core/link.hpp>
 
 #include <catch2/catch.hpp>
