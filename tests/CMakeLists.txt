@@ -11,6 +11,7 @@ function(dpb_add_test name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(io)
 if(NOT DPB_SANITIZE)
   add_subdirectory(compile_fail)
   add_subdirectory(headers)

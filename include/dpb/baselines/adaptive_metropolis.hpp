@@ -96,6 +96,20 @@ class adaptive_metropolis {
   /// The fraction of proposals accepted in the last call to `sample` (0 before the first).
   double acceptance_rate() const noexcept { return acceptance_; }
 
+  /// Its settings (which a loading learner's sampler must share) and the last acceptance rate,
+  /// for `dpb::save` / `dpb::load` of the learner that holds it.
+  template <class Archive>
+  void serialize(Archive& ar) {
+    ar.check("samples", schedule_.samples);
+    ar.check("burn_in", schedule_.burn_in);
+    ar.check("thin", schedule_.thin);
+    ar.check("initial_variance", initial_variance_);
+    ar.check("delay", delay_);
+    ar.check("interval", interval_);
+    ar.check("normalise", normalise_);
+    ar.value("acceptance_rate", acceptance_);
+  }
+
   /// Haario et al.'s ε, added to the diagonal of Σ̂ so C stays positive definite.
   static constexpr double epsilon = 1e-10;
 

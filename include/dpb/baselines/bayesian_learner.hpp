@@ -28,6 +28,7 @@
 #include <limits>
 #include <random>
 #include <span>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -49,7 +50,13 @@ namespace dpb {
 /// `Sampler` (`posterior_sampler`), `Likelihood` (`preference_likelihood`), `Pool`
 /// (`query_pool`; Max Regret needs a `trajectory_pool`), `Discount` (`discount_scheme`). Every
 /// random draw comes from one generator seeded by the constructor's `seed`.
-/// Satisfies `preference_learner`.
+/// Satisfies `preference_learner`; `dpb::save` and `dpb::load` (dpb/io/learner_state.hpp) keep
+/// and restore it, generator and sampler included, bit-exactly.
+///
+///     dpb::greedy_learner greedy(dpb::pair_pool::halves(phi), /*seed=*/7);  // paper_baselines.hpp
+///     std::vector<dpb::query> batch = greedy.ask(10);   // b random candidates before any answer
+///     greedy.tell(batch, answers_of_the_person(batch)); // a fresh posterior sample
+///     Eigen::VectorXd w = greedy.theta_hat();
 template <class Acquisition, batch_rule Batch = top_b, posterior_sampler Sampler = random_walk_metropolis,
           preference_likelihood Likelihood = logistic_likelihood, query_pool Pool = pair_pool,
           discount_scheme Discount = no_discount>
@@ -167,6 +174,30 @@ class bayesian_learner {
   const Likelihood& likelihood() const noexcept { return likelihood_; }
   const Discount& discount() const noexcept { return discount_; }
 
+  /// The name of this learner's saved state (docs/formats/state.md).
+  static constexpr std::string_view state_kind = "bayesian_learner";
+
+  /// Writes the state to, or reads it from, an archive of dpb/io/state_format.hpp; use
+  /// `dpb::save` and `dpb::load`. The dimension, pool size and the sampler's settings must match
+  /// (dpb::invalid_argument otherwise); the other policies are not stored: load into a learner
+  /// of the same composition. Loading checks every value (dpb::format_error).
+  template <class Archive>
+  void serialize(Archive& ar) {
+    ar.check("d", d_);
+    ar.check("K", pool_.size());
+    ar.value("round", t_);
+    ar.value("generator", rng_);
+    ar.object("answers", answers_);
+    ar.value("samples", posterior_.w);
+    ar.value("log_density", posterior_.log_density);
+    ar.value("theta", theta_);
+    ar.object("sampler", sampler_);
+    ar.object("acquisition", acquisition_);
+    ar.object("batch", batch_);
+    ar.object("pool", pool_);
+    if constexpr (Archive::loading) restored();
+  }
+
  private:
   static constexpr const char* who = "dpb::bayesian_learner";
 
@@ -195,11 +226,16 @@ class bayesian_learner {
     return q;
   }
 
-  void resample() {
+  /// ω_i of every kept answer, oldest first.
+  void fill_weights() {
     const Eigen::Index n = answers_.size();
     weights_.resize(n);
     for (Eigen::Index s = 0; s < n; ++s) weights_(s) = discount_.weight(static_cast<std::size_t>(n - 1 - s));
     unit_weights_ = (weights_ == 1.0).all();
+  }
+
+  void resample() {
+    fill_weights();
     target f{*this};
     Eigen::MatrixXd w = sampler_.sample(f, d_, rng_);
     if (w.rows() != d_ || w.cols() < 1)
@@ -211,6 +247,24 @@ class bayesian_learner {
     theta_ = norm > 0.0 ? Eigen::VectorXd(mean / norm) : Eigen::VectorXd::Zero(d_);
     posterior_.w = std::move(w);
     posterior_.log_density = std::move(density);
+  }
+
+  /// The checks of a loaded state, then the weights recomputed.
+  void restored() {
+    constexpr const char* where = "dpb::bayesian_learner::load";
+    const Eigen::Index n = answers_.size(), m = posterior_.w.cols();
+    if (answers_.dim() != d_) detail::fail_format(where, "the answers have dimension ", answers_.dim(), ", not d = ", d_);
+    if (t_ < std::size_t(n) || std::size_t(n) > discount_.horizon())
+      detail::fail_format(where, "round = ", t_, " and ", n, " answers kept do not fit the discount's horizon");
+    if (n > 0 && !(answers_.labels().array() == 1.0).all())
+      detail::fail_format(where, "an answer has a label other than 1 (the sign is in its query)");
+    if ((t_ == 0) != (m == 0) || (m > 0 && posterior_.w.rows() != d_) || posterior_.log_density.size() != m ||
+        !posterior_.w.allFinite() || (posterior_.log_density.array().isNaN()).any())
+      detail::fail_format(where, "the posterior samples must be d = ", d_, " finite rows with one log density each, "
+                          "and present exactly when round > 0");
+    if (theta_.size() != d_ || !theta_.allFinite() || theta_.norm() > 1.0 + 1e-12)
+      detail::fail_format(where, "theta must hold d = ", d_, " finite entries with norm <= 1");
+    fill_weights();
   }
 
   Pool pool_;

@@ -57,9 +57,8 @@ class k_medoids {
     std::vector<Eigen::Index> out;
     out.reserve(medoids.size());
     for (Eigen::Index m : medoids) out.push_back(top[static_cast<std::size_t>(m)]);
-    std::sort(out.begin(), out.end(), [&](Eigen::Index l, Eigen::Index r) {
-      return score(l) > score(r) || (score(l) == score(r) && l < r);
-    });
+    std::sort(out.begin(), out.end(),
+              [&](Eigen::Index l, Eigen::Index r) { return detail::ranks_before(score(l), l, score(r), r); });
     return out;
   }
 

@@ -54,6 +54,18 @@ class random_walk_metropolis {
   /// The fraction of proposals accepted in the last call to `sample` (0 before the first).
   double acceptance_rate() const noexcept { return acceptance_; }
 
+  /// Its settings (which a loading learner's sampler must share) and the last acceptance rate,
+  /// for `dpb::save` / `dpb::load` of the learner that holds it.
+  template <class Archive>
+  void serialize(Archive& ar) {
+    ar.check("samples", schedule_.samples);
+    ar.check("burn_in", schedule_.burn_in);
+    ar.check("thin", schedule_.thin);
+    ar.check("step", step_);
+    ar.check("normalise", normalise_);
+    ar.value("acceptance_rate", acceptance_);
+  }
+
  private:
   static constexpr const char* who = "dpb::random_walk_metropolis";
   mcmc_schedule schedule_;

@@ -1,7 +1,9 @@
 #pragma once
 /// \file
-/// Library-independent random draws for the baselines: the same numbers from the same seed on
-/// every standard library (std::*_distribution is not specified bit for bit).
+/// Library-independent random draws for the baselines, on those of dpb/detail/random.hpp: the
+/// same numbers from the same seed on every standard library.
+
+#include <dpb/detail/random.hpp>
 
 #include <Eigen/Core>
 
@@ -12,16 +14,6 @@
 #include <vector>
 
 namespace dpb::detail {
-
-/// A uniform double in [0, 1) from the top 53 bits of one 64-bit draw.
-inline double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-
-/// A standard normal draw by Box–Muller (the cosine branch).
-inline double standard_normal(std::mt19937_64& rng) {
-  const double u1 = 1.0 - uniform01(rng);  // in (0, 1], so the logarithm is finite
-  const double u2 = uniform01(rng);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
-}
 
 /// A uniform integer in [0, n) without modulo bias: draws above the largest multiple of n
 /// are rejected. Requires n ≥ 1.

@@ -1,0 +1,11 @@
+# Tests of include/dpb/io: save and load of every learner.
+dpb_add_test(dpb_io_tests SOURCES learner_state_test.cpp LABELS io)
+
+add_executable(state_roundtrip state_roundtrip.cpp)
+target_link_libraries(state_roundtrip PRIVATE dpb::dpb dpb_warnings)
+foreach(learner dpb greedy medoid dpp information max_regret random)
+  add_test(NAME "state_roundtrip:${learner}"
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:state_roundtrip> -DLEARNER=${learner}
+                   -DDIR=${CMAKE_CURRENT_BINARY_DIR}/roundtrip -P ${CMAKE_CURRENT_SOURCE_DIR}/state_roundtrip.cmake)
+  set_tests_properties("state_roundtrip:${learner}" PROPERTIES LABELS io)
+endforeach()

@@ -1,0 +1,145 @@
+#include "learners.hpp"
+
+#include <dpb/io/learner_state.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <sstream>
+#include <string>
+
+namespace {
+
+using dpb_test::answers;
+using dpb_test::make;
+
+template <class Learner>
+Learner run(std::uint64_t seed, int batches) {
+  Learner learner = make<Learner>(dpb_test::features(1), seed);
+  for (int t = 0; t < batches; ++t) {
+    const auto batch = learner.ask(5);
+    learner.tell(batch, answers(batch));
+  }
+  return learner;
+}
+
+template <class Learner>
+std::string saved(const Learner& learner) {
+  std::ostringstream out;
+  dpb::save(learner, out);
+  return out.str();
+}
+
+template <class Learner>
+void load_text(Learner& learner, const std::string& text) {
+  std::istringstream in(text);
+  dpb::load(learner, in);
+}
+
+/// `text` with its checksum line recomputed, so a change in the body is read, not refused.
+std::string resigned(const std::string& text) {
+  const std::string body = text.substr(0, text.rfind("checksum "));
+  return body + "checksum " + dpb::detail::hex_u64(dpb::detail::fnv1a64(body)) + "\nend\n";
+}
+
+/// `text` with the value of field `key` (the whole rest of its line) replaced, re-signed.
+std::string with_field(const std::string& text, const std::string& key, const std::string& value) {
+  const auto at = text.find("\n" + key + " ");
+  REQUIRE(at != std::string::npos);
+  const auto begin = at + key.size() + 2, end = text.find('\n', begin);
+  return resigned(text.substr(0, begin) + value + text.substr(end));
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("save/load: a loaded learner continues bit-identically", "[io][state]", dpb::discounted_bandit,
+                   dpb::greedy_learner, dpb::medoid_learner, dpb::dpp_learner, dpb::information_learner,
+                   dpb::max_regret_learner, dpb::random_learner) {
+  TestType a = run<TestType>(11, 24);  // 120 answers: past DPB's 88 exact answers
+  const std::string state = saved(a);
+  TestType b = make<TestType>(dpb_test::features(1), 999);  // another seed: everything must come from the state
+  load_text(b, state);
+  CHECK(saved(b) == state);
+  for (int t = 0; t < 5; ++t) {
+    const auto qa = a.ask(5), qb = b.ask(5);
+    REQUIRE(qa.size() == qb.size());
+    for (std::size_t i = 0; i < qa.size(); ++i) {
+      CHECK(qa[i].index == qb[i].index);
+      CHECK(qa[i].score == qb[i].score);  // bitwise: every double is written exactly
+      CHECK(qa[i].x == qb[i].x);
+    }
+    a.tell(qa, answers(qa));
+    b.tell(qb, answers(qb));
+    CHECK(a.theta_hat() == b.theta_hat());
+  }
+}
+
+TEMPLATE_TEST_CASE("save/load: a fresh learner's state round-trips", "[io][state]", dpb::discounted_bandit,
+                   dpb::greedy_learner, dpb::random_learner) {
+  TestType a = make<TestType>(dpb_test::features(1), 3);
+  const std::string state = saved(a);
+  TestType b = make<TestType>(dpb_test::features(1), 4);
+  load_text(b, state);
+  CHECK(saved(b) == state);
+  CHECK(a.ask(5)[0].index == b.ask(5)[0].index);
+}
+
+TEMPLATE_TEST_CASE("save/load: damaged, foreign and hostile states are refused and change nothing", "[io][state][errors]",
+                   dpb::discounted_bandit, dpb::greedy_learner, dpb::information_learner) {
+  const std::string state = saved(run<TestType>(11, 24));
+  TestType target = run<TestType>(5, 3);
+  const std::string before = saved(target);
+  auto refused = [&](const std::string& text) {
+    bool format = false;
+    try {
+      load_text(target, text);
+    } catch (const dpb::format_error&) {
+      format = true;
+    }
+    CHECK(saved(target) == before);  // the strong guarantee
+    return format;
+  };
+
+  for (std::size_t n : {std::size_t(0), std::size_t(10), state.size() / 3, state.size() / 2, state.size() - 5})
+    CHECK(refused(state.substr(0, n)));
+  for (std::size_t at : {std::size_t(12), state.size() / 4, state.size() / 2, state.size() - 30}) {
+    std::string flipped = state;
+    flipped[at] ^= 0x20;
+    CHECK(refused(flipped));
+  }
+  CHECK(refused(resigned("dpb-state 2" + state.substr(state.find(' ', 10)))));  // another version
+  CHECK(refused(resigned(state.substr(0, state.rfind("checksum ")) + "extra 1\n")));  // a field after the last
+  CHECK(refused(with_field(state, "round", "-1")));
+  CHECK(refused(with_field(state, "round", "1")));  // fewer rounds than answers kept
+  CHECK(refused(with_field(state, "theta", "4 nan 0x0p+0 0x0p+0 0x0p+0")));
+  CHECK(refused(with_field(state, "theta", "4 0x1p+3 0x0p+0 0x0p+0 0x0p+0")));  // outside the ball
+  CHECK(refused(with_field(state, "theta", "1000000000000 0x0p+0")));  // a length the state cannot hold
+  CHECK(refused(with_field(state, "answers.labels", "1000000000 0x1p+0")));
+  const auto labels = state.find("\nanswers.labels ");
+  const auto first_label = state.find(' ', state.find(' ', labels + 1) + 1) + 1;
+  std::string three = state;
+  three.replace(first_label, state.find_first_of(" \n", first_label) - first_label, "0x1.8p+1");  // label 3
+  CHECK(refused(resigned(three)));
+
+  // A state of another kind, and one of a learner with another dimension.
+  const std::string other_kind = saved(run<std::conditional_t<std::is_same_v<TestType, dpb::discounted_bandit>,
+                                                              dpb::greedy_learner, dpb::discounted_bandit>>(1, 1));
+  CHECK(refused(other_kind));
+  TestType small = make<TestType>(Eigen::MatrixXd::Random(3, 600), 1);
+  std::istringstream in(state);
+  CHECK_THROWS_WITH(dpb::load(small, in), Catch::Contains("d = 4") && Catch::Contains("d = 3"));
+  CHECK_THROWS_AS(load_text(small, state), dpb::invalid_argument);
+}
+
+TEST_CASE("save/load: the bandit refuses a design matrix that is not positive definite", "[io][state][errors]") {
+  const std::string state = saved(run<dpb::discounted_bandit>(11, 4));
+  dpb::discounted_bandit b = make<dpb::discounted_bandit>(dpb_test::features(1), 0);
+  std::string v = "4 4";
+  for (int i = 0; i < 16; ++i) v += i == 0 ? " -0x1p+0" : (i % 5 == 0 ? " 0x1p+0" : " 0x0p+0");
+  CHECK_THROWS_AS(load_text(b, with_field(state, "design", v)), dpb::format_error);
+  CHECK(b.round() == 0);
+  CHECK_THROWS_AS(load_text(b, with_field(state, "multiplier", "-0x1p+0")), dpb::format_error);
+  CHECK_THROWS_AS(load_text(b, with_field(state, "aged", "3")), dpb::format_error);
+  CHECK_NOTHROW(load_text(b, state));
+  CHECK(b.round() == 20);
+}
