@@ -77,7 +77,7 @@ struct radius_inputs {
 
 /// The width α_t of the exploration term of eq. (4).
 /// Requires: `alpha(in)` ≥ 0 for every valid `radius_inputs`.
-/// Models: theorem1_radius (exact α_t of Theorem 1), constant_radius, scaled<R>.
+/// Models: theorem1_radius (α_t as Theorem 1 prints it), constant_radius, scaled<R>.
 template <class R>
 concept confidence_radius = requires(const R& r, const radius_inputs& in) {
   { r.alpha(in) } -> std::convertible_to<double>;
