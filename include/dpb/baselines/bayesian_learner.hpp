@@ -78,6 +78,7 @@ class bayesian_learner {
         rng_(seed), d_(pool_.dim()), answers_(d_), theta_(Eigen::VectorXd::Zero(d_)) {
     if (d_ < 1 || pool_.size() < 1)
       detail::fail(who, "the pool is ", d_, "x", pool_.size(), " but must not be empty");
+    query_bound_ = detail::query_norm_factor * pool_.candidates().colwise().norm().maxCoeff();
   }
 
   /// The next batch of b queries, in the batch rule's order. Calls `pool().refresh()` first.
@@ -135,16 +136,29 @@ class bayesian_learner {
 
   /// Adds the answers (label 1: A preferred, 0: B), one round per query, then draws a new
   /// posterior sample and θ̂. Throws dpb::invalid_argument for a label outside {0, 1}, a count
-  /// mismatch, an empty batch, or a query of the wrong size or with a non-finite entry; on error
-  /// nothing changes.
+  /// mismatch, an empty batch, or a query of the wrong size, with a non-finite entry or with ‖X‖
+  /// above 10³ times the largest ‖X‖ of the pool. Strong guarantee: if anything throws (the
+  /// checks, the sampler), the learner is as it was, its generator included.
   void tell(std::span<const query> queries, std::span<const int> labels) {
-    detail::check_answers("dpb::bayesian_learner::tell", queries, labels, d_);  // the same checks as DPB
-    for (std::size_t i = 0; i < queries.size(); ++i) {
-      ++t_;
-      answers_.push(labels[i] == 1 ? queries[i].x : Eigen::VectorXd(-queries[i].x), 1.0);
-      if (static_cast<std::size_t>(answers_.size()) > discount_.horizon()) answers_.pop_oldest();
+    detail::check_answers("dpb::bayesian_learner::tell", queries, labels, d_, query_bound_);  // as DPB's
+    answers_.reserve(Eigen::Index(queries.size()));
+    const auto answers = answers_.where();
+    const std::size_t t = t_;
+    const std::mt19937_64 rng = rng_;
+    try {
+      for (std::size_t i = 0; i < queries.size(); ++i) {
+        ++t_;
+        answers_.push(labels[i] == 1 ? queries[i].x : Eigen::VectorXd(-queries[i].x), 1.0);
+        if (static_cast<std::size_t>(answers_.size()) > discount_.horizon()) answers_.pop_oldest();
+      }
+      resample();
+    } catch (...) {
+      answers_.restore(answers);
+      t_ = t;
+      rng_ = rng;
+      fill_weights();
+      throw;
     }
-    resample();
   }
 
   /// One answered query.
@@ -275,6 +289,7 @@ class bayesian_learner {
   Discount discount_;
   std::mt19937_64 rng_;
   Eigen::Index d_;
+  double query_bound_ = 0.0;  // the largest ‖X‖ that tell accepts
   std::size_t t_ = 0;
   observation_history answers_;
   Eigen::ArrayXd weights_;

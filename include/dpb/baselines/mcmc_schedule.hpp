@@ -18,6 +18,9 @@ struct mcmc_schedule {
   Eigen::Index burn_in = 1000; ///< ≥ 0, steps discarded before the first kept state
   Eigen::Index thin = 50;      ///< ≥ 1, steps between kept states
 
+  /// The longest chain a schedule may ask for (2⁴⁰ steps, days of work), so `steps()` cannot overflow.
+  static constexpr Eigen::Index max_steps = Eigen::Index(1) << 40;
+
   /// The total number of Metropolis steps.
   Eigen::Index steps() const noexcept { return burn_in + samples * thin; }
 
@@ -26,6 +29,9 @@ struct mcmc_schedule {
     if (samples < 1) detail::fail(who, "schedule.samples = ", samples, " must be >= 1");
     if (burn_in < 0) detail::fail(who, "schedule.burn_in = ", burn_in, " must be >= 0");
     if (thin < 1) detail::fail(who, "schedule.thin = ", thin, " must be >= 1");
+    if (samples > (max_steps - burn_in) / thin)
+      detail::fail(who, "schedule.burn_in + samples · thin = ", burn_in, " + ", samples, " · ", thin, " must be <= ",
+                   max_steps);
   }
 };
 

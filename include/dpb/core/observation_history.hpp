@@ -32,7 +32,7 @@ class observation_history {
   double label(Eigen::Index age) const { return r_(end_ - 1 - age); }
 
   void push(const Eigen::Ref<const Eigen::VectorXd>& x, double r) {
-    if (end_ == x_.cols()) make_room();
+    if (end_ == x_.cols()) make_room(1);
     x_.col(end_) = x;
     r_(end_) = r;
     ++end_;
@@ -44,6 +44,22 @@ class observation_history {
   }
 
   void clear() noexcept { begin_ = end_ = 0; }
+
+  /// Where the live block lies in the storage.
+  struct position {
+    Eigen::Index begin, end;
+  };
+  /// Room for m more pushes that move nothing, so that `restore(where())` taken after it undoes
+  /// up to m pushes and any pops (a learner's `tell` that throws rolls back this way).
+  void reserve(Eigen::Index m) {
+    if (end_ + m > x_.cols()) make_room(m);
+  }
+  position where() const noexcept { return {begin_, end_}; }
+  /// Back to `p` (see `reserve`).
+  void restore(position p) noexcept {
+    begin_ = p.begin;
+    end_ = p.end;
+  }
 
   /// Writes X and R to, or reads them from, an archive of dpb/io/state_format.hpp (used by the
   /// learners' `serialize`). Reading refuses X of another dimension, a count mismatch or a
@@ -68,15 +84,16 @@ class observation_history {
   }
 
  private:
-  void make_room() {
+  /// Room for m more pushes at the end.
+  void make_room(Eigen::Index m) {
     const Eigen::Index n = size();
-    if (begin_ > 0 && n <= x_.cols() / 2) {  // enough free space in front: compact
+    if (begin_ > 0 && n + m <= x_.cols() / 2) {  // enough free space in front: compact
       for (Eigen::Index j = 0; j < n; ++j) {
         x_.col(j) = x_.col(begin_ + j);
         r_(j) = r_(begin_ + j);
       }
     } else {  // grow
-      const Eigen::Index cap = std::max<Eigen::Index>(16, 2 * x_.cols());
+      const Eigen::Index cap = std::max<Eigen::Index>({16, 2 * x_.cols(), n + m});
       Eigen::MatrixXd x(x_.rows(), cap);
       Eigen::VectorXd r(cap);
       x.leftCols(n) = x_.middleCols(begin_, n);

@@ -2,6 +2,7 @@
 /// \file
 /// `dpb::preference_bandit`: Algorithm 1, the discounted preference bandit, from four policies.
 
+#include <dpb/core/bandit_options.hpp>
 #include <dpb/core/concepts.hpp>
 #include <dpb/core/design_matrix.hpp>
 #include <dpb/core/detail/check_answers.hpp>
@@ -30,24 +31,6 @@
 
 namespace dpb {
 
-/// The constants of Algorithm 1 that are not policies.
-struct bandit_options {
-  double lambda = 1.0;          ///< λ > 0, the regulariser of eq. (5) and V_0 = λI
-  double delta = 0.1;           ///< δ ∈ (0, 1), Theorem 1 holds with probability 1 − δ
-  double S = 1.0;               ///< S > 0, the bound ‖θ*‖ ≤ S and the constraint of eq. (5)
-  std::optional<double> D = std::nullopt;     ///< D > 0, the bound ‖X‖ ≤ D; default: the largest ‖X‖ of the pool
-  std::optional<double> c_mu = std::nullopt;  ///< c_μ > 0 of Definition 1; default: the link's min_slope(S·D)
-  /// Eq. (5) sums the newest `exact_answers` answers one by one. An older answer, whose weight is
-  /// then below γ^exact_answers, enters as the second-order Taylor model of its term at the θ̂ of
-  /// the round it aged out, discounted on from there; so `tell` costs O(exact_answers · d²)
-  /// however long the learner runs. Needs a discount with decay γ < 1. Default for such a
-  /// discount: the first age a with γ^a < 10⁻⁴ (917 for γ = 0.99, 2·N(γ) = 922), so the modelled
-  /// answers hold less than 10⁻⁴ of the weight; every answer otherwise. A value at or beyond the
-  /// discount's horizon sums every answer that carries weight. docs/theory.md bounds the effect
-  /// on θ̂.
-  std::optional<std::size_t> exact_answers = std::nullopt;
-};
-
 /// The discounted preference bandit (Algorithm 1). `ask(b)` picks the top-b candidates of the
 /// pool by the absolute UCB of eq. (4), `|Xᵀθ̂| + α_t ‖X‖_{V_t⁻¹}`; `tell` adds each answered
 /// query as one round to V_t and re-solves eq. (5).
@@ -74,10 +57,10 @@ class preference_bandit {
   explicit preference_bandit(Pool pool, Discount discount = Discount{}, Radius radius = Radius{},
                              bandit_options options = {}, Link link = Link{})
       : pool_(std::move(pool)), discount_(std::move(discount)), radius_(std::move(radius)),
-        options_(validated(options)), link_(std::move(link)), d_(pool_.dim()),
+        options_(detail::validated(who, options)), link_(std::move(link)), d_(pool_.dim()),
         D_(options_.D ? *options_.D : largest_norm(pool_.candidates())),
         c_mu_(options_.c_mu ? *options_.c_mu : link_.min_slope(options_.S * D_)),
-        exact_answers_(exact_window(discount_, options_)), history_(d_), design_(d_, options_.lambda, discount_),
+        exact_answers_(detail::exact_window(who, discount_, options_)), history_(d_), design_(d_, options_.lambda, discount_),
         estimator_(link_, options_.lambda, options_.S), theta_(Eigen::VectorXd::Zero(d_)) {
     if (d_ < 1 || pool_.size() < 1)
       detail::fail(who, "the pool is ", d_, "x", pool_.size(), " but must not be empty");
@@ -85,6 +68,19 @@ class preference_bandit {
       detail::fail(who, "D = ", D_, " must be finite and > 0 (the largest ‖X‖ of the pool when not given)");
     if (!(c_mu_ > 0.0) || !std::isfinite(c_mu_))
       detail::fail(who, "c_mu = ", c_mu_, " must be finite and > 0 (S·D = ", options_.S * D_, ")");
+    if (const double top = link_.slope(0.0); c_mu_ > top)
+      detail::fail(who, "c_mu = ", c_mu_, " must be at most the link's largest slope mu'(0) = ", top,
+                   " (c_mu is a lower bound on the slope)");
+    for (const std::size_t t : {std::size_t(1), discount_.horizon()}) {  // α_t is finite from the first round on
+      radius_inputs in = radius_in();
+      in.t = t;
+      in.weight_sum = discount_.weight_sum(t);
+      if (const double a = radius_.alpha(in); !std::isfinite(a) || a < 0.0)
+        detail::fail(who, "the radius at round ", t, " is ", a, " with lambda = ", options_.lambda, ", delta = ",
+                     options_.delta, ", S = ", options_.S, ", D = ", D_, ", c_mu = ", c_mu_,
+                     ": the options leave the range where alpha_t is finite");
+    }
+    query_bound_ = detail::query_norm_factor * std::max(D_, std::sqrt(options_.lambda));
   }
 
   /// The top-b queries by eq. (4), best first; ties go to the lower pool index.
@@ -97,6 +93,7 @@ class preference_bandit {
     const Eigen::MatrixXd& x = pool_.candidates();
     if (x.rows() != d_) detail::fail(where, "the pool's candidates have ", x.rows(), " rows but d = ", d_);
     const double a = alpha();
+    if (!std::isfinite(a)) throw numerical_error(detail::message(where, "alpha_t = ", a, " at round ", t_));
     const auto& top = ranking_.select(where, x, design_.cholesky(), theta_, a, b);
 
     std::vector<query> out;
@@ -116,11 +113,20 @@ class preference_bandit {
 
   /// Adds the answers: label 1 if the person preferred A (X = Φ_A − Φ_B), 0 if B. Each query is
   /// one round (V_t updated in turn); eq. (5) is solved once at the end, warm-started from θ̂.
+  /// Refuses (dpb::invalid_argument) what `detail::check_answers` does, and a query with
+  /// ‖X‖ > 10³·max(D, √λ). Strong guarantee: if it throws, the learner is as it was.
   void tell(std::span<const query> queries, std::span<const int> labels) {
-    detail::check_answers("dpb::preference_bandit::tell", queries, labels, d_);
-    bool expired = false;
-    for (std::size_t i = 0; i < queries.size(); ++i) expired |= observe(queries[i].x, labels[i]);
-    refit(Eigen::Index(queries.size()), expired);
+    detail::check_answers("dpb::preference_bandit::tell", queries, labels, d_, query_bound_);
+    history_.reserve(Eigen::Index(queries.size()));
+    const rollback undo{*this};
+    try {
+      bool expired = false;
+      for (std::size_t i = 0; i < queries.size(); ++i) expired |= observe(queries[i].x, labels[i]);
+      refit(Eigen::Index(queries.size()), expired);
+    } catch (...) {
+      undo.restore(*this);
+      throw;
+    }
   }
 
   void tell(const query& q, int label) { tell(std::span<const query>(&q, 1), std::span<const int>(&label, 1)); }
@@ -190,41 +196,6 @@ class preference_bandit {
  private:
   static constexpr const char* who = "dpb::preference_bandit";
   static constexpr bool geometric = geometric_discount_scheme<Discount>;
-  static constexpr Eigen::Index every_answer = std::numeric_limits<Eigen::Index>::max();
-
-  static bandit_options validated(const bandit_options& o) {
-    if (!(o.lambda > 0.0) || !std::isfinite(o.lambda)) detail::fail(who, "lambda = ", o.lambda, " must be finite and > 0");
-    if (!(o.delta > 0.0 && o.delta < 1.0)) detail::fail(who, "delta = ", o.delta, " must be in (0, 1)");
-    if (!(o.S > 0.0) || !std::isfinite(o.S)) detail::fail(who, "S = ", o.S, " must be finite and > 0");
-    if (o.D && (!(*o.D > 0.0) || !std::isfinite(*o.D))) detail::fail(who, "D = ", *o.D, " must be finite and > 0");
-    if (o.c_mu && (!(*o.c_mu > 0.0) || !std::isfinite(*o.c_mu)))
-      detail::fail(who, "c_mu = ", *o.c_mu, " must be finite and > 0");
-    if (o.exact_answers && *o.exact_answers < 1)
-      detail::fail(who, "exact_answers = ", *o.exact_answers, " must be >= 1");
-    return o;
-  }
-
-  /// The factor of the weights, 1 for a discount that is not geometric.
-  static double decay_of(const Discount& discount) {
-    if constexpr (geometric) return discount.decay();
-    else return 1.0;
-  }
-
-  /// The newest answers eq. (5) sums one by one (`bandit_options::exact_answers`); by default
-  /// the first age a at which decay^a < 10⁻⁴.
-  static Eigen::Index exact_window(const Discount& discount, const bandit_options& o) {
-    const double decay = decay_of(discount);
-    if (!(decay < 1.0)) {
-      if (o.exact_answers)
-        detail::fail(who, "exact_answers = ", *o.exact_answers,
-                     " needs a discount with decay < 1 (this one keeps every weight, so a model of old answers would "
-                     "never fade)");
-      return every_answer;
-    }
-    const std::size_t n = o.exact_answers ? *o.exact_answers
-                                          : static_cast<std::size_t>(std::ceil(std::log(1e-4) / std::log(decay)));
-    return n >= std::size_t(every_answer) ? every_answer : Eigen::Index(n);
-  }
 
   static double largest_norm(const Eigen::MatrixXd& x) {
     return x.size() == 0 ? 0.0 : x.colwise().norm().maxCoeff();
@@ -255,7 +226,7 @@ class preference_bandit {
   /// of the aged answers has the gradient and Hessian of the terms it replaces, so ageing does
   /// not change the prediction. The solution is eq. (5)'s whatever the start.
   void refit(Eigen::Index m, bool expired) {
-    if (exact_answers_ != every_answer) age_answers(m);
+    if (exact_answers_ != detail::every_answer) age_answers(m);
     fill_weights();
     Eigen::VectorXd start = theta_;
     if constexpr (geometric) {
@@ -278,7 +249,7 @@ class preference_bandit {
   /// After m more rounds the model of the aged answers is discounted by decay^m, and each answer
   /// now older than `exact_answers_` joins it (`discounted_mle::age`) at the current θ̂.
   void age_answers(Eigen::Index m) {
-    const double decay = decay_of(discount_);
+    const double decay = detail::decay_of(discount_);
     const Eigen::Index n = history_.size(), first_exact = std::max<Eigen::Index>(0, n - exact_answers_);
     if (first_exact == aged_ && aged_model_.empty()) return;
     if (aged_model_.empty()) aged_model_ = aged_answer_model::zero(d_);
@@ -316,6 +287,39 @@ class preference_bandit {
       warm_ = true;
     }
   }
+
+  /// What `tell` changes, kept so that a `tell` that throws can put it back: O(d²), not a copy of
+  /// the history (which `observation_history::reserve` lets roll back in place).
+  struct rollback {
+    std::size_t t;
+    observation_history::position answers;
+    Eigen::MatrixXd design;
+    Eigen::VectorXd theta;
+    double multiplier;
+    Eigen::Index aged;
+    aged_answer_model aged_model;
+    bool warm;
+    Eigen::VectorXd warm_gradient;
+    Eigen::MatrixXd warm_hessian;
+
+    explicit rollback(const preference_bandit& l)
+        : t(l.t_), answers(l.history_.where()), design(l.design_.matrix()), theta(l.theta_),
+          multiplier(l.multiplier_), aged(l.aged_), aged_model(l.aged_model_), warm(l.warm_),
+          warm_gradient(l.warm_gradient_), warm_hessian(l.warm_hessian_) {}
+
+    void restore(preference_bandit& l) const {
+      l.t_ = t;
+      l.history_.restore(answers);
+      l.design_.assign(design);
+      l.theta_ = theta;
+      l.multiplier_ = multiplier;
+      l.aged_ = aged;
+      l.aged_model_ = aged_model;
+      l.warm_ = warm;
+      l.warm_gradient_ = warm_gradient;
+      l.warm_hessian_ = warm_hessian;
+    }
+  };
 
   /// The checks of a loaded state, then what the last solve left, recomputed.
   void restored(Eigen::MatrixXd v) {
@@ -363,7 +367,8 @@ class preference_bandit {
   double D_;
   double c_mu_;
   std::size_t t_ = 0;
-  Eigen::Index exact_answers_;  // answers summed one by one in eq. (5); every_answer: all
+  Eigen::Index exact_answers_;  // answers summed one by one in eq. (5); detail::every_answer: all
+  double query_bound_ = 0.0;    // the largest ‖X‖ that tell accepts
   observation_history history_;
   design_matrix<Discount> design_;
   discounted_mle<Link> estimator_;

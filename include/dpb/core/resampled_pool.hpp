@@ -62,7 +62,9 @@ class resampled_pool {
     std::vector<trajectory_pair> pairs(k);
     for (auto& p : pairs) {
       if (!(in >> p.a >> p.b)) throw format_error("dpb::resampled_pool::load_state: truncated pair list");
-      detail::check_pair("dpb::resampled_pool::load_state", p, 0, features_.cols());
+      if (p.a < 0 || p.b < 0 || p.a >= features_.cols() || p.b >= features_.cols() || p.a == p.b)
+        throw format_error(detail::message("dpb::resampled_pool::load_state", "pair (", p.a, ", ", p.b,
+                                           ") is not two distinct trajectories of [0, ", features_.cols(), ")"));
     }
     rng_ = rng;
     pairs_ = std::move(pairs);
