@@ -1,5 +1,5 @@
 # Tests of include/dpb/io: save and load of every learner.
-dpb_add_test(dpb_io_tests SOURCES learner_state_test.cpp LABELS io)
+dpb_add_test(dpb_io_tests SOURCES learner_state_test.cpp bad_input_test.cpp strong_guarantee_test.cpp LABELS io)
 
 add_executable(state_roundtrip state_roundtrip.cpp)
 target_link_libraries(state_roundtrip PRIVATE dpb::dpb dpb_warnings)

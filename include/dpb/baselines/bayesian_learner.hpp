@@ -86,9 +86,9 @@ class bayesian_learner {
   /// dpb::invalid_argument unless 1 ≤ b ≤ K.
   std::vector<query> ask(Eigen::Index b) {
     constexpr const char* where = "dpb::bayesian_learner::ask";
-    pool_.refresh();
     const Eigen::Index k = pool_.size();
     if (b < 1 || b > k) detail::fail(where, "b = ", b, " must be in [1, K = ", k, "]");
+    pool_.refresh();
     const Eigen::MatrixXd& x = pool_.candidates();
     if (x.rows() != d_) detail::fail(where, "the pool's candidates have ", x.rows(), " rows but d = ", d_);
 

@@ -87,9 +87,9 @@ class preference_bandit {
   /// Calls `pool().refresh()` first, so a resampling pool offers fresh candidates.
   std::vector<query> ask(Eigen::Index b) {
     constexpr const char* where = "dpb::preference_bandit::ask";
-    pool_.refresh();
     const Eigen::Index k = pool_.size();
     if (b < 1 || b > k) detail::fail(where, "b = ", b, " must be in [1, K = ", k, "]");
+    pool_.refresh();
     const Eigen::MatrixXd& x = pool_.candidates();
     if (x.rows() != d_) detail::fail(where, "the pool's candidates have ", x.rows(), " rows but d = ", d_);
     const double a = alpha();

@@ -136,9 +136,8 @@ class state_reader {
         sum_line.substr(0, 16) != dpb::detail::hex_u64(dpb::detail::fnv1a64(body_)))
       fail("the checksum does not match: the state is corrupt");
     if (word() != "dpb-state") fail("not a dpb state");
-    const auto version = integer<long long>("version");
-    if (version != state_version)
-      fail("the state has version " + std::to_string(version) + " but this library reads version " +
+    if (const std::string_view version = word(); version != std::to_string(state_version))
+      fail("the state has version " + std::string(version) + " but this library reads version " +
            std::to_string(state_version));
     const std::string_view got = word();
     if (got != kind) fail("the state is of a " + std::string(got) + ", not a " + std::string(kind));
