@@ -21,6 +21,12 @@ namespace dpb {
 /// V ← λI + decay·(V − λI) + XXᵀ, minus decay^horizon · X_old X_oldᵀ when an observation
 /// reaches the horizon (the sliding window's exact removal). For other schemes V is summed
 /// anew from the history.
+///
+///     dpb::observation_history history(4);                                     // d = 4
+///     dpb::design_matrix<dpb::geometric_discount> v(4, /*lambda=*/1.0, dpb::geometric_discount{0.99});
+///     history.push(x, 1.0);                                                    // x: the newest answered X
+///     v.add(x, /*expired=*/nullptr, history);                                  // V ← γV + xxᵀ + (1 − γ)λI
+///     double width = std::sqrt(x.dot(v.cholesky().solve(x)));                 // ‖x‖_{V⁻¹} of eq. (4)
 template <discount_scheme Discount>
 class design_matrix {
  public:

@@ -14,6 +14,11 @@ namespace dpb {
 
 /// The simplest model of `query_pool`: K fixed candidate query vectors, one per column.
 /// Also the template for a user's own pool.
+///
+///     Eigen::MatrixXd x = Eigen::MatrixXd::Random(4, 200);   // K = 200 query vectors X_j, d = 4
+///     dpb::preference_bandit<dpb::logistic_link, dpb::geometric_discount, dpb::theorem1_radius,
+///                            dpb::fixed_pool> bandit(dpb::fixed_pool{x});
+///     std::vector<dpb::query> batch = bandit.ask(10);        // each q.pair empty: no trajectories behind X
 class fixed_pool {
  public:
   explicit fixed_pool(Eigen::MatrixXd candidates) : candidates_(std::move(candidates)) {

@@ -14,6 +14,10 @@ namespace dpb {
 /// N(γ) = ⌈ln(1/(1−γ)) / (1−γ)⌉ (Definition 2). Observations older than `horizon()`, where
 /// γ^a < 1e-16 (below double precision next to the newest weight 1), are forgotten.
 /// Requires γ ∈ (0, 1); γ = 1 is `no_discount`. Models `discount_scheme`.
+///
+///     dpb::geometric_discount discount{0.99};                 // γ = 0.99
+///     std::size_t n = discount.effective_memory();            // N(0.99) = 461
+///     dpb::discounted_bandit bandit(dpb::pair_pool::halves(phi), discount);
 class geometric_discount {
  public:
   /// γ = 0.99, as in the published experiments.

@@ -13,6 +13,10 @@ namespace dpb {
 /// The logistic (Bradley–Terry) link of eq. (3). Every function is evaluated in a form that
 /// neither overflows nor loses the small tail: μ via e^{−|x|}, m(x) = ln(1 + eˣ) via log1p.
 /// Models `link_function`.
+///
+///     double p = dpb::logistic_link::mean(0.8);          // P(A ≻ B) for Xᵀθ = 0.8: ≈ 0.69
+///     double c_mu = dpb::logistic_link::min_slope(1.4);  // c_μ for S·D = 1.4: ≈ 0.16
+///     dpb::preference_bandit<dpb::logistic_link> bandit(dpb::pair_pool::halves(phi));   // the default link
 struct logistic_link {
   /// μ(x) = 1 / (1 + e^{−x}).
   static double mean(double x) noexcept {

@@ -10,6 +10,9 @@ namespace dpb {
 /// γ = 1: the static learner. Nothing is forgotten, N(γ) is infinite (represented by the
 /// largest std::size_t) and there is no drift-bias term (tail_weight() = 0). Also the template
 /// for a user's own scheme. Models `discount_scheme`.
+///
+///     // V_t = Σ X Xᵀ + λI and eq. (5) over every answer, each of weight 1
+///     dpb::preference_bandit<dpb::logistic_link, dpb::no_discount> bandit(dpb::pair_pool::halves(phi));
 struct no_discount {
   static constexpr double decay() noexcept { return 1.0; }
   static constexpr double weight(std::size_t) noexcept { return 1.0; }

@@ -33,6 +33,11 @@ inline void check_pair(std::string_view who, const trajectory_pair& p, Eigen::In
 /// A `query_pool` over a trajectory set: Φ is d×N (one trajectory's features per column) and
 /// candidate j is X_j = Φ_{a_j} − Φ_{b_j}, eq. (3). Keeps the pairs so a learner can say which
 /// two trajectories to demonstrate, and keeps Φ for simple regret and Max Regret.
+///
+///     // phi: Φ, d×N, one trajectory per column
+///     dpb::pair_pool pool(phi, {{0, 1}, {0, 2}, {1, 2}});       // X_0 = Φ_0 − Φ_1, X_1 = Φ_0 − Φ_2, ...
+///     dpb::discounted_bandit bandit(dpb::pair_pool::halves(phi));   // the paper's pools: i against i + N/2
+///     std::optional<dpb::trajectory_pair> shown = bandit.ask(10).front().pair;   // the two to demonstrate
 class pair_pool {
  public:
   pair_pool(Eigen::MatrixXd features, std::vector<trajectory_pair> pairs)

@@ -11,6 +11,9 @@ namespace dpb {
 
 /// The probit (Thurstone) link: μ = Φ, μ̇ = φ, m(x) = ∫_{−∞}^x Φ = xΦ(x) + φ(x).
 /// Φ uses Boost.Math's erfc, accurate in both tails. Models `link_function`.
+///
+///     double p = dpb::probit_link::mean(0.8);            // P(A ≻ B) = Φ(0.8) ≈ 0.79
+///     dpb::preference_bandit<dpb::probit_link> bandit(dpb::pair_pool::halves(phi), dpb::geometric_discount{0.99});
 struct probit_link {
   /// Φ(x) = erfc(−x/√2) / 2.
   static double mean(double x) { return 0.5 * boost::math::erfc(-x * boost::math::constants::one_div_root_two<double>()); }

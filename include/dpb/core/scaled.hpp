@@ -12,6 +12,10 @@ namespace dpb {
 
 /// c · α_t of the radius R. The published experiments used scaled<theorem1_radius>{{}, 0.5}:
 /// Theorem 1's width is conservative (docs/theory.md shows by how much). Models `confidence_radius`.
+///
+///     using half_width = dpb::scaled<dpb::theorem1_radius>;   // the published width: 0.5 · α_t
+///     dpb::preference_bandit<dpb::logistic_link, dpb::geometric_discount, half_width> bandit(
+///         dpb::pair_pool::halves(phi), dpb::geometric_discount{0.99}, half_width{{}, 0.5});
 template <confidence_radius R>
 class scaled {
  public:

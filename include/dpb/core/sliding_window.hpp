@@ -12,6 +12,9 @@ namespace dpb {
 /// A hard window: weight(a) = 1 for a < W, else 0. N = W (θ* must hold still for W rounds), and
 /// nothing older than W enters the estimate, so the drift-bias term vanishes (tail_weight() = 0).
 /// Models `discount_scheme`.
+///
+///     dpb::preference_bandit<dpb::logistic_link, dpb::sliding_window> bandit(
+///         dpb::pair_pool::halves(phi), dpb::sliding_window{200});   // only the last W = 200 answers count
 class sliding_window {
  public:
   explicit sliding_window(std::size_t window) : window_(window) {
