@@ -21,6 +21,11 @@ namespace dpb {
 /// candidate set the acquisition built itself (Max Regret's pairs of optimal trajectories): `x`
 /// d×C, with `index[j]` the pool column behind candidate j or `query::off_pool`, and `pair[j]`
 /// the trajectories to show.
+///
+///     // in an acquisition's score(pool, post, b, rng): one score per pool column, x left empty
+///     dpb::scored_candidates out;
+///     out.score = (pool.candidates().transpose() * post.w.col(0)).cwiseAbs();   // |ψᵀw_0|
+///     return out;                                                              // out.from_pool() is true
 struct scored_candidates {
   Eigen::VectorXd score;
   Eigen::MatrixXd x;

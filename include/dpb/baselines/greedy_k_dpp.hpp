@@ -25,6 +25,11 @@ namespace dpb {
 /// e.g. duplicates or zero quality) the rest of the batch is filled by score.
 /// Returns the batch in the order chosen. Requires every score ≥ 0.
 /// Models `batch_rule`.
+///
+///     dpb::bayesian_learner<dpb::volume_removal, dpb::greedy_k_dpp, dpb::adaptive_metropolis,
+///                           dpb::clipped_exponential_likelihood>
+///         dpp(dpb::pair_pool::halves(phi), /*seed=*/7, {}, dpb::greedy_k_dpp(/*B=*/600, /*q=*/0.25));
+///     std::vector<dpb::query> batch = dpp.ask(10);   // after an answer: 10 diverse of the top 600 by vr
 class greedy_k_dpp {
  public:
   /// The published settings: B = 600, q = 1/4.

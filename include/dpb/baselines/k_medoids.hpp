@@ -27,6 +27,11 @@ namespace dpb {
 /// the objective Σ_i min_c D(i, medoid_c), so the result is a local optimum; with `restarts` > 1
 /// the best of several random starts is kept (the published code used one).
 /// Models `batch_rule`.
+///
+///     dpb::bayesian_learner<dpb::volume_removal, dpb::k_medoids, dpb::adaptive_metropolis,
+///                           dpb::clipped_exponential_likelihood>
+///         medoid(dpb::pair_pool::halves(phi), /*seed=*/7, {}, dpb::k_medoids(/*B=*/600, /*restarts=*/5));
+///     std::vector<dpb::query> batch = medoid.ask(10);   // after an answer: 10 medoids of the top 600 by vr
 class k_medoids {
  public:
   /// The published settings: B = 600, one start.

@@ -15,6 +15,11 @@ namespace dpb {
 /// log ℓ(z) = log σ(z) = −log(1 + e^{−z}) for the margin z = y ψᵀw: the same answer model as
 /// DPB's logistic link. The published Information and Max Regret baselines used it.
 /// Models `preference_likelihood`.
+///
+///     double lp = dpb::logistic_likelihood::log_prob(0.8);   // log σ(0.8) ≈ −0.37
+///     dpb::bayesian_learner<dpb::mutual_information, dpb::top_b, dpb::random_walk_metropolis,
+///                           dpb::logistic_likelihood>
+///         information(dpb::pair_pool::halves(phi), /*seed=*/7);   // = dpb::information_learner
 struct logistic_likelihood {
   /// log σ(z) = −(max(−z, 0) + log1p(e^{−|z|})), exact for every finite z.
   static double log_prob(double z) noexcept { return -(std::max(-z, 0.0) + std::log1p(std::exp(-std::abs(z)))); }

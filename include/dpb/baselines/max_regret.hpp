@@ -50,6 +50,12 @@ enum class regret_scale {
 /// other's optimum is nearly as good) is what makes the pair informative; docs/baselines.md has
 /// the choice of scale and the handling of non-positive rewards. Models `acquisition_function`
 /// for a `trajectory_pool`.
+///
+///     dpb::bayesian_learner<dpb::max_regret, dpb::top_b, dpb::random_walk_metropolis, dpb::logistic_likelihood>
+///         regret(dpb::pair_pool::halves(phi), /*seed=*/7, dpb::max_regret{dpb::regret_scale::own_optimum});
+///     regret.tell(batch, labels);
+///     for (const dpb::query& q : regret.ask(10))   // pairs {ξ_m, ξ_m′} of the samples' optima
+///       show(q.pair->a, q.pair->b);                // mostly off-pool: q.index = query::off_pool
 class max_regret {
  public:
   /// The default scale, `regret_scale::reward_range`.

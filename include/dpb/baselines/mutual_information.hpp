@@ -22,6 +22,10 @@ namespace dpb {
 /// division, each candidate one log (per 512 samples). In [0, 1]; a value below 0 by rounding is
 /// reported as 0, a candidate with a NaN margin scores NaN.
 /// Models `acquisition_function` for every pool.
+///
+///     dpb::bayesian_learner<dpb::mutual_information> information(dpb::pair_pool::halves(phi), /*seed=*/7);
+///     information.tell(batch, labels);                         // a first answered batch
+///     std::vector<dpb::query> next = information.ask(10);      // the top 10 by I(ψ)
 struct mutual_information {
   template <query_pool Pool>
   scored_candidates score(const Pool& pool, const posterior_samples& post, Eigen::Index /*b*/,

@@ -20,6 +20,11 @@ namespace dpb {
 /// Thompson-sampling counterpart of DPB's exploitation term |Xᵀθ̂| of eq. (4): exploration comes
 /// from the randomness of w̃ instead of a confidence width. Not one of the paper's baselines.
 /// Models `acquisition_function` for every pool.
+///
+///     // with DPB's memory γ = 0.99, to compare against DPB on a drifting θ*
+///     dpb::bayesian_learner<dpb::thompson_sampling, dpb::top_b, dpb::random_walk_metropolis,
+///                           dpb::logistic_likelihood, dpb::pair_pool, dpb::geometric_discount>
+///         thompson(dpb::pair_pool::halves(phi), /*seed=*/7, {}, {}, {}, {}, dpb::geometric_discount{0.99});
 struct thompson_sampling {
   template <query_pool Pool>
   scored_candidates score(const Pool& pool, const posterior_samples& post, Eigen::Index /*b*/,

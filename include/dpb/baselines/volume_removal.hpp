@@ -19,6 +19,12 @@ namespace dpb {
 /// largest for a query on which the samples disagree evenly and strongly. Scores every pool
 /// candidate (one blocked product Wᵀ X, one exp per margin); vr ≥ 0 (a rounding residue below 0
 /// is reported as 0). Models `acquisition_function` for every pool.
+///
+///     dpb::bayesian_learner<dpb::volume_removal, dpb::top_b, dpb::adaptive_metropolis,
+///                           dpb::clipped_exponential_likelihood>
+///         greedy(dpb::pair_pool::halves(phi), /*seed=*/7);   // = dpb::greedy_learner
+///     greedy.tell(batch, labels);
+///     dpb::scored_candidates vr = dpb::volume_removal{}.score(greedy.pool(), greedy.posterior(), 10, rng);
 struct volume_removal {
   template <query_pool Pool>
   scored_candidates score(const Pool& pool, const posterior_samples& post, Eigen::Index /*b*/,
