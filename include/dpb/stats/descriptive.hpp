@@ -11,6 +11,9 @@
 namespace dpb::stats {
 
 /// The arithmetic mean of `x`. Requires at least one value; NaN or ±∞ are rejected.
+///
+///     std::vector<double> regret{0.12, 0.08, 0.15, 0.11};   // one simple regret per seed
+///     double m = dpb::stats::mean(regret), s = dpb::stats::sample_std(regret);
 inline double mean(std::span<const double> x) {
   if (x.empty()) dpb::detail::fail("dpb::stats::mean", "x is empty but needs at least 1 value");
   double sum = 0.0;

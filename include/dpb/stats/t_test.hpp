@@ -19,6 +19,9 @@ namespace dpb::stats {
 
 /// The outcome of a t-test: the statistic t, its degrees of freedom and the two-sided p-value
 /// P(|T_df| ≥ |t|).
+///
+///     dpb::stats::t_test_result r = dpb::stats::welch_t_test(dpb_regret, greedy_regret);
+///     std::printf("t(%.1f) = %.2f, p = %.3g\n", r.df, r.t, r.p);
 struct t_test_result {
   double t = 0.0;
   double df = 0.0;
@@ -50,6 +53,10 @@ inline double t_statistic(double difference, double standard_error) {
 /// ν = (s_a²/n_a + s_b²/n_b)² / ((s_a²/n_a)²/(n_a − 1) + (s_b²/n_b)²/(n_b − 1)).
 /// Requires n_a, n_b ≥ 2 and finite values. When both samples are constant, ν is taken as
 /// n_a + n_b − 2 and p is 1 for equal means, 0 otherwise.
+///
+///     std::vector<double> dpb_regret{0.12, 0.08, 0.15, 0.11}, greedy_regret{0.21, 0.17, 0.25};
+///     dpb::stats::t_test_result r = dpb::stats::welch_t_test(dpb_regret, greedy_regret);
+///     bool differs = r.p < 0.05;
 inline t_test_result welch_t_test(std::span<const double> a, std::span<const double> b) {
   if (a.size() < 2 || b.size() < 2)
     dpb::detail::fail("dpb::stats::welch_t_test", "samples have ", a.size(), " and ", b.size(),
@@ -69,6 +76,10 @@ inline t_test_result welch_t_test(std::span<const double> a, std::span<const dou
 /// The paired t-test of H₀: E[a − b] = 0 on the differences d_i = a_i − b_i:
 /// t = d̄ / (s_d / √n), n − 1 degrees of freedom. Requires equal sizes n ≥ 2 and finite values.
 /// Constant differences give p = 1 when they are zero and p = 0 otherwise.
+///
+///     // dpb_regret[i], greedy_regret[i]: both learners on seed i (the same person and pool)
+///     dpb::stats::t_test_result r = dpb::stats::paired_t_test(dpb_regret, greedy_regret);
+///     bool dpb_lower = r.t < 0 && r.p < 0.05;
 inline t_test_result paired_t_test(std::span<const double> a, std::span<const double> b) {
   if (a.size() != b.size())
     dpb::detail::fail("dpb::stats::paired_t_test", "samples have ", a.size(), " and ", b.size(),
