@@ -10,14 +10,17 @@ function(dpb_add_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
+# Under DPB_SANITIZE (the asan preset) every suite that needs neither MuJoCo nor OMPL/Embree
+# internals runs under ASan + UBSan; the property suites (minutes of Monte Carlo, 20× slower
+# there) and the build-system tests run in the default build only.
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(baselines)
+add_subdirectory(env)
+add_subdirectory(sim)
 if(NOT DPB_SANITIZE)
   add_subdirectory(compile_fail)
   add_subdirectory(headers)
   add_subdirectory(package)
   add_subdirectory(property)
-  add_subdirectory(baselines)
-  add_subdirectory(env)
-  add_subdirectory(sim)
 endif()

@@ -4,7 +4,7 @@ dpb_add_test(sim_test
   LABELS sim)
 
 # The reproduction program end to end on Driver (examples/reproduce.cpp, --quick).
-if(DPB_BUILD_EXAMPLES)
+if(DPB_BUILD_EXAMPLES AND NOT DPB_SANITIZE)
   add_test(NAME sim_reproduce_quick
            COMMAND ${CMAKE_COMMAND} -DREPRODUCE=$<TARGET_FILE:reproduce>
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/reproduce_smoke -P ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_smoke.cmake)
