@@ -11,6 +11,7 @@
 
 #include <dpb/core/error.hpp>
 #include <dpb/detail/avoiding_planner.hpp>
+#include <dpb/detail/random.hpp>
 #include <dpb/env/avoiding_scene.hpp>
 #include <dpb/env/distance_backend.hpp>
 #include <dpb/env/embree_distance.hpp>
@@ -112,6 +113,8 @@ class basic_avoiding {
   /// meshes' checksums).
   std::string parameters() const {
     std::ostringstream out;
+    // Reals at 17 significant digits, as avoiding_scene::describe writes them: this text is the
+    // cache key of every stored Avoiding set, so it keeps its style (not shortest_decimal's).
     out.precision(17);
     out << "avoiding/1 backend=" << Backend::name << " iterations=" << options_.iterations
         << " retries=" << options_.retries << " range=" << options_.range << " goal_bias=" << options_.goal_bias
@@ -126,14 +129,14 @@ class basic_avoiding {
   /// midpoint among `options.max_midpoints` draws could be planned through, or if the shortcut
   /// polyline has more vertices than `options.waypoints`.
   avoiding_path plan(std::uint64_t item_seed) const {
-    stream draws{item_seed};
+    dpb::detail::splitmix64 draws{item_seed};  // the item's random stream
     avoiding_path path;
     const Eigen::Vector3d lo = scene_.midpoint_box.min(), hi = scene_.midpoint_box.max();
     while (path.midpoint_draws < options_.max_midpoints) {
       ++path.midpoint_draws;
-      const Eigen::Vector3d mid(lo.x() + draws.uniform() * (hi.x() - lo.x()),
-                                lo.y() + draws.uniform() * (hi.y() - lo.y()),
-                                lo.z() + draws.uniform() * (hi.z() - lo.z()));
+      const Eigen::Vector3d mid(lo.x() + dpb::detail::uniform01(draws) * (hi.x() - lo.x()),
+                                lo.y() + dpb::detail::uniform01(draws) * (hi.y() - lo.y()),
+                                lo.z() + dpb::detail::uniform01(draws) * (hi.z() - lo.z()));
       if (!free(mid)) continue;
       Eigen::Matrix3Xd first = plan_leg(scene_.start, mid, draws, path.replans);
       if (first.cols() == 0) continue;
@@ -199,18 +202,6 @@ class basic_avoiding {
   const Backend& person_distance() const noexcept { return person_; }
 
  private:
-  /// splitmix64 (Steele, Lea, Flood 2014): the item's random stream, portable and tiny.
-  struct stream {
-    std::uint64_t state;
-    std::uint64_t next() {
-      std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
-      z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-      z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-      return z ^ (z >> 31);
-    }
-    double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
-  };
-
   static const avoiding_scene& checked(const avoiding_scene& scene) {
     scene.check("dpb::env::avoiding");
     return scene;
@@ -233,7 +224,7 @@ class basic_avoiding {
   }
 
   /// RRT* from a to b, retried with a doubled budget; then shortcut. Empty if every try failed.
-  Eigen::Matrix3Xd plan_leg(const Eigen::Vector3d& a, const Eigen::Vector3d& b, stream& draws,
+  Eigen::Matrix3Xd plan_leg(const Eigen::Vector3d& a, const Eigen::Vector3d& b, dpb::detail::splitmix64& draws,
                             unsigned& replans) const {
     const auto clearance_of = [this](const Eigen::Vector3d& p) {
       return clamped_clearance(p, options_.clearance_cap);
@@ -249,7 +240,7 @@ class basic_avoiding {
     for (unsigned attempt = 0; attempt <= options_.retries; ++attempt) {
       problem.iterations = options_.iterations << attempt;
       if (attempt > 0) ++replans;
-      Eigen::Matrix3Xd raw = dpb::detail::rrt_star(problem, dpb::detail::clearance_ref(clearance_of), draws.next());
+      Eigen::Matrix3Xd raw = dpb::detail::rrt_star(problem, dpb::detail::clearance_ref(clearance_of), draws());
       if (raw.cols() > 0) return shortcut(raw, clearance_of);
     }
     return {};

@@ -5,6 +5,7 @@
 /// Its own dynamics, no external simulator. Documented in docs/env/driver.md.
 
 #include <dpb/core/error.hpp>
+#include <dpb/detail/text.hpp>
 #include <dpb/env/environment.hpp>
 #include <dpb/env/trajectory_store.hpp>
 
@@ -12,7 +13,6 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -195,11 +195,7 @@ class driver {
 
  private:
   /// The shortest text that reads back as exactly x.
-  static std::string number(double x) {
-    std::array<char, 32> buffer{};
-    const auto end = std::to_chars(buffer.data(), buffer.data() + buffer.size(), x).ptr;
-    return std::string(buffer.data(), end);
-  }
+  static std::string number(double x) { return dpb::detail::shortest_decimal(x); }
   static std::string state_text(const Eigen::Vector4d& s) {
     std::ostringstream t;
     t << '(' << number(s(0)) << ',' << number(s(1)) << ',' << number(s(2)) << ',' << number(s(3)) << ')';

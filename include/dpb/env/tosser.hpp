@@ -6,6 +6,8 @@
 /// comes to rest to a basket. Link target `dpb::tosser`. Documented in docs/env/tosser.md.
 
 #include <dpb/core/error.hpp>
+#include <dpb/detail/hash.hpp>
+#include <dpb/detail/text.hpp>
 #include <dpb/env/environment.hpp>
 #include <dpb/env/trajectory_store.hpp>
 
@@ -14,10 +16,8 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -100,16 +100,6 @@ class mj_vfs {
  private:
   std::unique_ptr<mjVFS> vfs_;
 };
-
-/// 64-bit FNV-1a of a byte string: identifies a model text in `tosser::parameters`.
-inline std::uint64_t fnv1a64(std::string_view bytes) noexcept {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const char c : bytes) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
 
 }  // namespace detail
 
@@ -212,7 +202,7 @@ class tosser {
       raw = mj_loadXML("tosser.xml", vfs.get(), error.data(), static_cast<int>(error.size()));
       mj_freeLastXML();
     }
-    return tosser(mj_model_ptr(raw), std::string(label), detail::fnv1a64(mjcf), mjcf.size(), error.data());
+    return tosser(mj_model_ptr(raw), std::string(label), dpb::detail::fnv1a64(mjcf), mjcf.size(), error.data());
   }
 
   /// A Tosser on the MJCF file `model_file` (which may include other files relative to it), with
@@ -232,7 +222,7 @@ class tosser {
       raw = mj_loadXML(model_file.string().c_str(), nullptr, error.data(), static_cast<int>(error.size()));
       mj_freeLastXML();
     }
-    return tosser(mj_model_ptr(raw), model_file.string(), detail::fnv1a64(bytes), bytes.size(), error.data());
+    return tosser(mj_model_ptr(raw), model_file.string(), dpb::detail::fnv1a64(bytes), bytes.size(), error.data());
   }
 
   /// The built-in MJCF model described in the class comment.
@@ -292,7 +282,7 @@ class tosser {
   /// never reuses a cached set.
   std::string parameters() const {
     std::ostringstream p;
-    p << "tosser features v1; mujoco " << mj_versionString() << "; model fnv1a64=" << hex(model_hash_)
+    p << "tosser features v1; mujoco " << mj_versionString() << "; model fnv1a64=" << dpb::detail::hex_u64(model_hash_)
       << " bytes=" << model_bytes_ << "; steps=" << steps << " record=[" << record_from << "," << steps
       << "); ctrl (c0,c1) steps [" << first_phase << "," << second_phase << "), (c2,c3) [" << second_phase << ","
       << controls_end << "), 0 otherwise; inputs via uniform_real(mt19937_64(item_seed)):";
@@ -461,16 +451,8 @@ class tosser {
                                                         d.warning[w].lastinfo, "): the simulation is unstable"));
   }
 
-  static std::string number(double x) {
-    std::array<char, 32> buffer{};
-    const auto end = std::to_chars(buffer.data(), buffer.data() + buffer.size(), x).ptr;
-    return std::string(buffer.data(), end);
-  }
-  static std::string hex(std::uint64_t x) {
-    std::array<char, 17> buffer{};
-    std::snprintf(buffer.data(), buffer.size(), "%016llx", static_cast<unsigned long long>(x));
-    return buffer.data();
-  }
+  /// The shortest text that reads back as exactly x.
+  static std::string number(double x) { return dpb::detail::shortest_decimal(x); }
 
   std::shared_ptr<const mjModel> model_;
   std::string model_label_;

@@ -4,6 +4,7 @@
 /// distance that every distance backend reports its final answer with.
 
 #include <dpb/core/error.hpp>
+#include <dpb/detail/hash.hpp>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -39,14 +40,9 @@ struct triangle_mesh {
 
   /// A 64-bit FNV-1a hash of the vertex coordinates' bytes and the indices, for cache keys.
   std::uint64_t checksum() const noexcept {
-    std::uint64_t h = 14695981039346656037ULL;
-    const auto mix = [&h](const void* data, std::size_t n) {
-      const auto* bytes = static_cast<const unsigned char*>(data);
-      for (std::size_t i = 0; i < n; ++i) h = (h ^ bytes[i]) * 1099511628211ULL;
-    };
-    mix(vertices.data(), static_cast<std::size_t>(vertices.size()) * sizeof(double));
-    mix(triangles.data(), static_cast<std::size_t>(triangles.size()) * sizeof(int));
-    return h;
+    const std::uint64_t h =
+        dpb::detail::fnv1a64(vertices.data(), static_cast<std::size_t>(vertices.size()) * sizeof(double));
+    return dpb::detail::fnv1a64(triangles.data(), static_cast<std::size_t>(triangles.size()) * sizeof(int), h);
   }
 };
 

@@ -28,18 +28,18 @@ class abrupt_scenario {
   abrupt_scenario(std::vector<Eigen::VectorXd> thetas, std::vector<std::size_t> change_points, std::size_t rounds)
       : thetas_(std::move(thetas)), changes_(std::move(change_points)), rounds_(rounds) {
     constexpr std::string_view who = "dpb::sim::abrupt_scenario";
-    if (thetas_.empty()) detail::fail(who, "thetas is empty but needs at least 1 parameter");
+    if (thetas_.empty()) dpb::detail::fail(who, "thetas is empty but needs at least 1 parameter");
     if (changes_.size() + 1 != thetas_.size())
-      detail::fail(who, "change_points has ", changes_.size(), " entries but ", thetas_.size(),
+      dpb::detail::fail(who, "change_points has ", changes_.size(), " entries but ", thetas_.size(),
                    " parameters need ", thetas_.size() - 1);
     for (std::size_t k = 0; k < thetas_.size(); ++k)
       if (thetas_[k].size() != thetas_[0].size() || thetas_[k].size() == 0 || !thetas_[k].allFinite() ||
           thetas_[k].norm() == 0.0)
-        detail::fail(who, "thetas[", k, "] (size ", thetas_[k].size(), ") must be finite, non-zero and of size ",
+        dpb::detail::fail(who, "thetas[", k, "] (size ", thetas_[k].size(), ") must be finite, non-zero and of size ",
                      thetas_[0].size());
     for (std::size_t k = 0; k < changes_.size(); ++k)
       if (changes_[k] < 1 || changes_[k] >= rounds_ || (k > 0 && changes_[k] <= changes_[k - 1]))
-        detail::fail(who, "change_points[", k, "] = ", changes_[k], " must be increasing and in [1, rounds = ",
+        dpb::detail::fail(who, "change_points[", k, "] = ", changes_[k], " must be increasing and in [1, rounds = ",
                      rounds_, ")");
   }
 
@@ -51,10 +51,11 @@ class abrupt_scenario {
   static abrupt_scenario random(Eigen::Index d, Generator& rng, std::span<const double> jumps,
                                 std::vector<std::size_t> change_points, std::size_t rounds) {
     constexpr std::string_view who = "dpb::sim::abrupt_scenario::random";
-    if (d < 2) detail::fail(who, "d = ", d, " must be >= 2 for a jump of a unit vector");
+    if (d < 2) dpb::detail::fail(who, "d = ", d, " must be >= 2 for a jump of a unit vector");
     std::vector<Eigen::VectorXd> thetas{random_unit_vector(d, rng)};
     for (std::size_t k = 0; k < jumps.size(); ++k) {
-      if (!(jumps[k] > 0.0 && jumps[k] <= 2.0)) detail::fail(who, "jumps[", k, "] = ", jumps[k], " must be in (0, 2]");
+      if (!(jumps[k] > 0.0 && jumps[k] <= 2.0))
+        dpb::detail::fail(who, "jumps[", k, "] = ", jumps[k], " must be in (0, 2]");
       const Eigen::VectorXd& from = thetas.back();
       Eigen::VectorXd u;
       do {  // a random direction with the component along `from` removed

@@ -53,12 +53,12 @@ std::vector<round_record> run_experiment(Learner& learner, const Scenario& scena
   constexpr std::string_view who = "dpb::sim::run_experiment";
   const Eigen::Index d = scenario.dim();
   if (learner.dim() != d || trajectories.rows() != d || candidates.rows() != d)
-    detail::fail(who, "dimensions disagree: learner ", learner.dim(), ", scenario ", d, ", trajectories ",
+    dpb::detail::fail(who, "dimensions disagree: learner ", learner.dim(), ", scenario ", d, ", trajectories ",
                  trajectories.rows(), ", candidates ", candidates.rows());
   if (trajectories.cols() == 0 || candidates.cols() == 0)
-    detail::fail(who, "trajectories has ", trajectories.cols(), " and candidates ", candidates.cols(),
+    dpb::detail::fail(who, "trajectories has ", trajectories.cols(), " and candidates ", candidates.cols(),
                  " columns; both need at least 1");
-  if (options.batch < 1) detail::fail(who, "batch = ", options.batch, " must be >= 1");
+  if (options.batch < 1) dpb::detail::fail(who, "batch = ", options.batch, " must be >= 1");
   const std::size_t total = options.rounds != 0 ? options.rounds : scenario.rounds();
 
   // What depends only on θ*_t (its best trajectory's value, its best query's value) is computed
@@ -84,11 +84,12 @@ std::vector<round_record> run_experiment(Learner& learner, const Scenario& scena
     const auto b = static_cast<Eigen::Index>(std::min<std::size_t>(static_cast<std::size_t>(options.batch), total - t));
     const std::vector<query> queries = learner.ask(b);
     if (static_cast<Eigen::Index>(queries.size()) != b)
-      detail::fail(who, "the learner returned ", queries.size(), " queries for a batch of ", b);
+      dpb::detail::fail(who, "the learner returned ", queries.size(), " queries for a batch of ", b);
     labels.assign(queries.size(), 0);
     regrets.assign(queries.size(), 0.0);
     for (std::size_t i = 0; i < queries.size(); ++i) {
-      if (queries[i].x.size() != d) detail::fail(who, "query ", i, " has size ", queries[i].x.size(), " but d = ", d);
+      if (queries[i].x.size() != d)
+        dpb::detail::fail(who, "query ", i, " has size ", queries[i].x.size(), " but d = ", d);
       const Eigen::VectorXd& theta = scenario.theta(t + i + 1);
       track(theta);
       labels[i] = user.answer(queries[i].x, theta);

@@ -4,6 +4,7 @@
 /// of runs: mean ± std, Welch and paired t-tests against a reference algorithm, Bonferroni.
 
 #include <dpb/core/error.hpp>
+#include <dpb/detail/text.hpp>
 #include <dpb/sim/experiment.hpp>
 #include <dpb/stats/bonferroni.hpp>
 #include <dpb/stats/descriptive.hpp>
@@ -40,18 +41,15 @@ inline double metric_value(const round_record& r, std::size_t m) {
     case 0: return r.cosine;
     case 1: return r.simple_regret;
     case 2: return r.cumulative_regret;
-    default: detail::fail("dpb::sim::metric_value", "m = ", m, " must be 0, 1 or 2");
+    default: dpb::detail::fail("dpb::sim::metric_value", "m = ", m, " must be 0, 1 or 2");
   }
 }
 
-/// The shortest decimal that reads back as exactly `x` (std::to_chars), so a CSV round-trips bit
-/// for bit; NaN is written as an empty field.
+/// The shortest decimal that reads back as exactly `x` (dpb::detail::shortest_decimal), so a CSV
+/// round-trips bit for bit; NaN is written as an empty field.
 inline std::string format_double(double x) {
   if (std::isnan(x)) return {};
-  std::array<char, 32> buf{};
-  const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), x);
-  if (ec != std::errc{}) detail::fail("dpb::sim::format_double", "cannot format ", x);
-  return std::string(buf.data(), end);
+  return dpb::detail::shortest_decimal(x);
 }
 
 /// Reads a double written by `format_double` (an empty field is NaN); nullopt if it is not one.
@@ -73,13 +71,13 @@ struct run_result {
 /// Writes rounds.csv: the header, then every record of every run in the order given.
 inline void write_rounds_csv(const std::filesystem::path& file, const std::vector<run_result>& runs) {
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  if (!out) detail::fail("dpb::sim::write_rounds_csv", "cannot open ", file.string(), " for writing");
+  if (!out) dpb::detail::fail("dpb::sim::write_rounds_csv", "cannot open ", file.string(), " for writing");
   out << rounds_csv_header << '\n';
   for (const run_result& run : runs)
     for (const round_record& r : run.records)
       out << run.algorithm << ',' << run.seed << ',' << r.round << ',' << format_double(r.cosine) << ','
           << format_double(r.simple_regret) << ',' << format_double(r.cumulative_regret) << '\n';
-  if (!out.flush()) detail::fail("dpb::sim::write_rounds_csv", "writing ", file.string(), " failed");
+  if (!out.flush()) dpb::detail::fail("dpb::sim::write_rounds_csv", "writing ", file.string(), " failed");
 }
 
 /// One row of summary.csv: the last-round `metric` of `algorithm` over its seeds, and the
@@ -106,16 +104,16 @@ inline std::vector<summary_row> summarize(const std::vector<run_result>& runs, s
   std::vector<std::string> order;
   std::map<std::string, std::map<std::uint64_t, std::array<double, 3>>> last;
   for (const run_result& run : runs) {
-    if (run.records.empty()) detail::fail(who, run.algorithm, " seed ", run.seed, " has no rounds");
+    if (run.records.empty()) dpb::detail::fail(who, run.algorithm, " seed ", run.seed, " has no rounds");
     if (run.records.size() != runs.front().records.size())
-      detail::fail(who, run.algorithm, " seed ", run.seed, " has ", run.records.size(), " rounds but ",
+      dpb::detail::fail(who, run.algorithm, " seed ", run.seed, " has ", run.records.size(), " rounds but ",
                    runs.front().algorithm, " has ", runs.front().records.size());
     if (!last.contains(run.algorithm)) order.push_back(run.algorithm);
     auto& v = last[run.algorithm][run.seed];
     for (std::size_t m = 0; m < 3; ++m) v[m] = metric_value(run.records.back(), m);
   }
   if (order.size() > 1 && !last.contains(std::string(reference)))
-    detail::fail(who, "reference = ", reference, " is not among the runs");
+    dpb::detail::fail(who, "reference = ", reference, " is not among the runs");
   const std::size_t family = order.size() - 1;
 
   auto values = [&](const std::string& algorithm, std::size_t m) {
@@ -152,13 +150,13 @@ inline std::vector<summary_row> summarize(const std::vector<run_result>& runs, s
 /// Writes summary.csv: the header, then the rows in order.
 inline void write_summary_csv(const std::filesystem::path& file, const std::vector<summary_row>& rows) {
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  if (!out) detail::fail("dpb::sim::write_summary_csv", "cannot open ", file.string(), " for writing");
+  if (!out) dpb::detail::fail("dpb::sim::write_summary_csv", "cannot open ", file.string(), " for writing");
   out << summary_csv_header << '\n';
   for (const summary_row& r : rows)
     out << r.algorithm << ',' << r.metric << ',' << format_double(r.mean) << ',' << format_double(r.std_dev) << ','
         << format_double(r.p_welch) << ',' << format_double(r.p_paired) << ',' << format_double(r.p_bonferroni)
         << '\n';
-  if (!out.flush()) detail::fail("dpb::sim::write_summary_csv", "writing ", file.string(), " failed");
+  if (!out.flush()) dpb::detail::fail("dpb::sim::write_summary_csv", "writing ", file.string(), " failed");
 }
 
 }  // namespace dpb::sim

@@ -30,16 +30,17 @@ class smooth_scenario {
       : hold_(hold), tail_(tail) {
     constexpr std::string_view who = "dpb::sim::smooth_scenario";
     if (theta1.size() == 0 || theta1.size() != theta2.size())
-      detail::fail(who, "theta1 has size ", theta1.size(), " and theta2 ", theta2.size(), "; they must agree and be >= 1");
-    if (!theta1.allFinite() || !theta2.allFinite()) detail::fail(who, "theta1 and theta2 must be finite");
-    if (points < 2) detail::fail(who, "points = ", points, " must be >= 2");
-    if (hold < 1) detail::fail(who, "hold = 0 must be >= 1");
-    if (tail < 1) detail::fail(who, "tail = 0 must be >= 1");
+      dpb::detail::fail(who, "theta1 has size ", theta1.size(), " and theta2 ", theta2.size(),
+                        "; they must agree and be >= 1");
+    if (!theta1.allFinite() || !theta2.allFinite()) dpb::detail::fail(who, "theta1 and theta2 must be finite");
+    if (points < 2) dpb::detail::fail(who, "points = ", points, " must be >= 2");
+    if (hold < 1) dpb::detail::fail(who, "hold = 0 must be >= 1");
+    if (tail < 1) dpb::detail::fail(who, "tail = 0 must be >= 1");
     points_.reserve(points);
     for (std::size_t k = 0; k < points; ++k) {
       const double s = static_cast<double>(k) / static_cast<double>(points - 1);
       Eigen::VectorXd p = (1.0 - s) * theta1 + s * theta2;
-      if (!(p.norm() > 0.0)) detail::fail(who, "point ", k, " of the segment is 0, so it has no direction");
+      if (!(p.norm() > 0.0)) dpb::detail::fail(who, "point ", k, " of the segment is 0, so it has no direction");
       points_.push_back(p / p.norm());
     }
   }

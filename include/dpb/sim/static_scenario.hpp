@@ -21,8 +21,8 @@ class static_scenario {
 
   static_scenario(Eigen::VectorXd theta, std::size_t rounds) : theta_(std::move(theta)), rounds_(rounds) {
     if (theta_.size() == 0 || !theta_.allFinite() || theta_.norm() == 0.0)
-      detail::fail("dpb::sim::static_scenario", "theta (size ", theta_.size(), ") must be finite and non-zero");
-    if (rounds_ < 1) detail::fail("dpb::sim::static_scenario", "rounds = 0 must be >= 1");
+      dpb::detail::fail("dpb::sim::static_scenario", "theta (size ", theta_.size(), ") must be finite and non-zero");
+    if (rounds_ < 1) dpb::detail::fail("dpb::sim::static_scenario", "rounds = 0 must be >= 1");
   }
 
   const Eigen::VectorXd& theta(std::size_t) const noexcept { return theta_; }

@@ -1,6 +1,7 @@
 // The OMPL translation unit of dpb::avoiding: RRT* in the end-effector's 3-D workspace.
 
 #include <dpb/detail/avoiding_planner.hpp>
+#include <dpb/detail/hash.hpp>
 
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/ProblemDefinition.h>
@@ -38,10 +39,8 @@ void set_position(ob::State* s, const Eigen::Vector3d& p) {
 /// with several threads the order (and the seeds) race. Each RNG that RRT* draws from is therefore
 /// reseeded locally, from the run's own seed, right after construction.
 std::uint_fast32_t derived_seed(std::uint64_t seed, std::uint64_t stream) {
-  std::uint64_t z = seed + 0x9e3779b97f4a7c15ULL * (stream + 1);  // splitmix64 finaliser
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  z ^= z >> 31;
+  // splitmix64's output for the state of step stream + 1 from `seed`.
+  const std::uint64_t z = dpb::detail::splitmix64_mix(seed + dpb::detail::splitmix64_increment * (stream + 1));
   return static_cast<std::uint_fast32_t>(z & 0xffffffffULL);
 }
 
