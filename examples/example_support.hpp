@@ -13,6 +13,7 @@
 ///       dpb_examples::learn(env, std::move(pool), opt, "lane, speed, heading, other car");
 ///   // result.best_index and result.learned_index name the trajectories to draw.
 
+#include <dpb/baselines/paper_dpb.hpp>
 #include <dpb/dpb.hpp>
 #include <dpb/env/environment.hpp>
 #include <dpb/env/trajectory_store.hpp>
@@ -77,16 +78,6 @@ dpb::pair_pool paper_pool(const E& env, Eigen::Index n, const options& opt) {
   return pool;
 }
 
-/// DPB as the paper ran it: geometric discount, logistic link, width 0.5·α_t of Theorem 1.
-using learner = dpb::preference_bandit<dpb::logistic_link, dpb::geometric_discount,
-                                       dpb::scaled<dpb::theorem1_radius>, dpb::pair_pool>;
-
-/// `learner` on `pool` with the published settings: γ = 0.99, λ = 1, δ = 0.7, S = 1, D = 1.4, c_μ = 0.2.
-inline learner published_learner(dpb::pair_pool pool) {
-  return learner(std::move(pool), dpb::geometric_discount{0.99}, dpb::scaled<dpb::theorem1_radius>{{}, 0.5},
-                 dpb::bandit_options{.lambda = 1.0, .delta = 0.7, .S = 1.0, .D = 1.4, .c_mu = 0.2});
-}
-
 /// What `learn` found: the hidden and the learned weights, and the trajectory of the set each picks.
 struct outcome {
   Eigen::VectorXd theta_star;  ///< θ*, the simulated person's hidden unit weights
@@ -106,15 +97,15 @@ inline void print_weights(const char* label, const Eigen::VectorXd& v, std::stri
 }
 
 /// Draws a random unit θ* and a simulated person answering by eq. (3) (both seeded from `opt.seed`
-/// and the environment's name), lets `published_learner(pool)` ask batches of `batch` queries
-/// until `opt.answers` are in, and returns what it learned.
+/// and the environment's name), lets DPB with the published settings (`dpb::make_paper_dpb(pool)`)
+/// ask batches of `batch` queries until `opt.answers` are in, and returns what it learned.
 ///
 /// Prints the cosine similarity m_CS of θ̂ and θ*, the simple regret m_SR of the trajectory θ̂ picks
 /// and α_t every 50 answers and after the last batch, then θ* (with `feature_names`, e.g.
 /// "lane, speed, heading, other car") and θ̂.
 template <dpb::env::environment E>
 outcome learn(const E& env, dpb::pair_pool pool, const options& opt, std::string_view feature_names) {
-  learner bandit = published_learner(std::move(pool));
+  dpb::paper_dpb bandit = dpb::make_paper_dpb(std::move(pool));
   const Eigen::MatrixXd& features = bandit.pool().features();  // Φ of the set, for m_SR
 
   const std::string name(E::name);
