@@ -21,11 +21,11 @@
 #include <dpb/env/trajectory_store.hpp>
 
 #include "example_support.hpp"
+#include "gnuplot.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -110,7 +110,8 @@ void draw(const fs::path& png, const avoiding& env, const dpb::env::avoiding_pat
   out.close();
 
   const std::string plot_paths =
-      "'" + data.string() + "' index 0 using {u}:{v} with linespoints pt 7 ps 0.6 lw 3 lc rgb '#377eb8' "
+      dpb_examples::gnuplot_quote(data.string()) +
+      " index 0 using {u}:{v} with linespoints pt 7 ps 0.6 lw 3 lc rgb '#377eb8' "
       "title 'best under theta*', '' index 1 using {u}:{v} with linespoints pt 6 ps 0.6 lw 2 dt 2 lc rgb '#ff7f00' "
       "title 'best under theta_hat', '' index 2 using {u}:{v} with points pt 9 ps 2 lc rgb 'black' title 'midpoints', "
       "'' index 3 using {u}:{v} with points pt 5 ps 1.6 lc rgb '#2ca02c' title 'start, target'\n";
@@ -123,7 +124,7 @@ void draw(const fs::path& png, const avoiding& env, const dpb::env::avoiding_pat
 
   std::ofstream gp(script);
   gp << "set terminal pngcairo size 1700,780 font 'sans,11'\n"
-     << "set output '" << png.string() << "'\n"
+     << "set output " << dpb_examples::gnuplot_quote(png.string()) << "\n"
      << "set key noenhanced below horizontal\n"
      << "set multiplot layout 1,2 title noenhanced 'Avoiding: trajectory " << best_index
      << " is best under theta*, trajectory " << learned_index
@@ -144,8 +145,7 @@ void draw(const fs::path& png, const avoiding& env, const dpb::env::avoiding_pat
   gp << "plot " << with_axes(0, 2) << "unset multiplot\n";
   gp.close();
 
-  const std::string command = "gnuplot '" + script.string() + "'";
-  if (std::system(command.c_str()) == 0)
+  if (dpb_examples::run_gnuplot(script) == 0)
     std::printf("picture: %s (data %s, script %s)\n", png.c_str(), data.c_str(), script.c_str());
   else
     std::printf("gnuplot failed or is not installed; the script is %s\n", script.c_str());

@@ -19,12 +19,12 @@
 #include <dpb/env/trajectory_store.hpp>
 
 #include "example_support.hpp"
+#include "gnuplot.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -94,7 +94,7 @@ void draw(const fs::path& png, const dpb::env::driver_trajectory& learned, const
   std::ofstream gp(script);
   gp << "set terminal pngcairo size " << width << ',' << height << " font 'sans,11'\n"
      << "set size ratio -1\n"
-     << "set output '" << png.string() << "'\n"
+     << "set output " << dpb_examples::gnuplot_quote(png.string()) << "\n"
      << "set key noenhanced outside top center horizontal\n"
      << "set title noenhanced 'Driver: trajectory " << best_index << " is best under theta*, trajectory "
      << learned_index << (learned_index == best_index ? " (the same one)" : "") << " under the learned theta_hat"
@@ -112,13 +112,12 @@ void draw(const fs::path& png, const dpb::env::driver_trajectory& learned, const
   car_object(gp, 12, learned.rollout.robot.col(driver::steps - 1), "#ff7f00", 0.9);
   car_object(gp, 13, driver::other_start(), "#e41a1c", 0.25);
   car_object(gp, 14, driver::robot_start(), "#377eb8", 0.25);
-  gp << "plot '" << data.string() << "' index 0 using 2:3 with linespoints pi 10 pt 7 lw 2 lc rgb '#e41a1c' title 'other car', \\\n"
+  gp << "plot " << dpb_examples::gnuplot_quote(data.string()) << " index 0 using 2:3 with linespoints pi 10 pt 7 lw 2 lc rgb '#e41a1c' title 'other car', \\\n"
      << "     '' index 1 using 2:3 with linespoints pi 10 pt 7 lw 4 lc rgb '#377eb8' title 'robot: best under theta*', \\\n"
      << "     '' index 2 using 2:3 with linespoints pi 10 pt 6 lw 2 dt 2 lc rgb '#ff7f00' title 'robot: best under theta_hat'\n";
   gp.close();
 
-  const std::string command = "gnuplot '" + script.string() + "'";
-  if (std::system(command.c_str()) == 0)
+  if (dpb_examples::run_gnuplot(script) == 0)
     std::printf("picture: %s (data %s, script %s)\n", png.c_str(), data.c_str(), script.c_str());
   else
     std::printf("gnuplot failed or is not installed; the script is %s\n", script.c_str());

@@ -20,11 +20,11 @@
 #include <dpb/env/trajectory_store.hpp>
 
 #include "example_support.hpp"
+#include "gnuplot.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -78,7 +78,7 @@ void draw(const fs::path& png, const dpb::env::tosser_trajectory& learned, const
   std::ofstream gp(script);
   gp << "set terminal pngcairo size " << width << ',' << height << " font 'sans,11'\n"
      << "set size ratio -1\n"
-     << "set output '" << png.string() << "'\n"
+     << "set output " << dpb_examples::gnuplot_quote(png.string()) << "\n"
      << "set key noenhanced outside top center horizontal\n"
      << "set title noenhanced 'Tosser: trajectory " << best_index << " is best under theta*, trajectory "
      << learned_index << (learned_index == best_index ? " (the same one)" : "") << " under the learned theta_hat"
@@ -109,7 +109,7 @@ void draw(const fs::path& png, const dpb::env::tosser_trajectory& learned, const
   gp << "set label 1 'near' at " << tosser::basket_centre_y[0] << ',' << tosser::basket_wall_z + 0.08
      << " center\nset label 2 'far' at " << tosser::basket_centre_y[1] << ',' << tosser::basket_wall_z + 0.08
      << " center\n";
-  gp << "plot '" << data.string() << "' index 0 using 2:3 with lines lw 3 lc rgb '" << colours[0]
+  gp << "plot " << dpb_examples::gnuplot_quote(data.string()) << " index 0 using 2:3 with lines lw 3 lc rgb '" << colours[0]
      << "' title 'ball: best under theta*', \\\n"
      << "     '' index 0 every 40 using ($2-$5):($3-$6):(2*$5):(2*$6) with vectors nohead lw 5 lc rgb '" << colours[0]
      << "' notitle, \\\n"
@@ -119,8 +119,7 @@ void draw(const fs::path& png, const dpb::env::tosser_trajectory& learned, const
      << "' notitle\n";
   gp.close();
 
-  const std::string command = "gnuplot '" + script.string() + "'";
-  if (std::system(command.c_str()) == 0)
+  if (dpb_examples::run_gnuplot(script) == 0)
     std::printf("picture: %s (data %s, script %s)\n", png.c_str(), data.c_str(), script.c_str());
   else
     std::printf("gnuplot failed or is not installed; the script is %s\n", script.c_str());
