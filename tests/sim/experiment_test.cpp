@@ -130,3 +130,25 @@ TEST_CASE("run_experiment: mismatched dimensions are rejected", "[sim][experimen
   CHECK_THROWS_AS(dpb::sim::run_experiment(learner, scen, user, gaussian(3, 4, rng), learner.pool, {5, 0}),
                   dpb::invalid_argument);
 }
+
+TEST_CASE("run_experiment: a learner's own pool gives the run with its matrices passed explicitly",
+          "[sim][experiment]") {
+  std::mt19937_64 rng{Catch::rngSeed()};
+  const Eigen::MatrixXd phi = gaussian(4, 300, rng) * 0.3;
+  const auto pool = dpb::pair_pool::halves(phi);
+  const dpb::sim::static_scenario scen(dpb::sim::random_unit_vector(4, rng), 60);
+  using bandit = dpb::preference_bandit<dpb::logistic_link, dpb::geometric_discount, dpb::scaled<dpb::theorem1_radius>>;
+  static_assert(dpb::sim::learner_with_trajectories<bandit>);
+  static_assert(!dpb::sim::learner_with_trajectories<scripted_learner>);
+  const auto run = [&](bool own_pool) {
+    bandit learner(pool, dpb::geometric_discount{0.99}, dpb::scaled<dpb::theorem1_radius>{{}, 0.5});
+    dpb::sim::simulated_user<> user(dpb::sim::derive_seed("user", Catch::rngSeed()));
+    const dpb::sim::experiment_options o{0, 7};
+    return own_pool ? dpb::sim::run_experiment(learner, scen, user, o)
+                    : dpb::sim::run_experiment(learner, scen, user, phi, pool.candidates(), o);
+  };
+  const auto own = run(true);
+  const auto explicit_matrices = run(false);
+  REQUIRE(own.size() == 60);
+  CHECK(own == explicit_matrices);
+}

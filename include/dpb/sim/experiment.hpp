@@ -14,7 +14,9 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <concepts>
 #include <cstddef>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -34,6 +36,15 @@ struct round_record {
 struct experiment_options {
   std::size_t rounds = 0;  ///< T; 0 takes the scenario's rounds()
   Eigen::Index batch = 10;  ///< b, queries per ask; the last batch is shortened to end at T
+};
+
+/// A `preference_learner` that holds its pool and the trajectory set behind it, as
+/// dpb::preference_bandit and the baselines do on a pair_pool: `pool().features()` is Φ (d×N) and
+/// `pool().candidates()` the queries X (d×K).
+template <class L>
+concept learner_with_trajectories = preference_learner<L> && requires(const L& l) {
+  { l.pool().features() } -> std::convertible_to<const Eigen::MatrixXd&>;
+  { l.pool().candidates() } -> std::convertible_to<const Eigen::MatrixXd&>;
 };
 
 /// Runs `learner` for T rounds: each batch asks b queries, the `user` answers query s (the s-th
@@ -108,6 +119,17 @@ std::vector<round_record> run_experiment(Learner& learner, const Scenario& scena
     t += queries.size();
   }
   return records;
+}
+
+/// `run_experiment` above with the trajectories and the candidates the learner's own pool holds:
+/// m_SR over `learner.pool().features()`, the best query of m_CR over `learner.pool().candidates()`.
+/// Requires a pool whose candidates stay fixed during the run (pair_pool); for a pool that
+/// changes them, pass the candidates to measure against to the overload above.
+template <learner_with_trajectories Learner, scenario Scenario, user_model User, link_function Link = logistic_link>
+std::vector<round_record> run_experiment(Learner& learner, const Scenario& scenario, User& user,
+                                         experiment_options options = {}, const Link& link = {}) {
+  const auto& pool = learner.pool();
+  return run_experiment(learner, scenario, user, pool.features(), pool.candidates(), options, link);
 }
 
 }  // namespace dpb::sim

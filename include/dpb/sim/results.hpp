@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// The reproduction's CSV files (rounds.csv, summary.csv) and the last-round statistics of a set
-/// of runs: mean ± std, Welch and paired t-tests against a reference algorithm, Bonferroni.
+/// The reproduction's CSV files (rounds.csv, summary.csv), the last-round statistics of a set of
+/// runs (mean ± std, Welch and paired t-tests against a reference algorithm, Bonferroni) and the
+/// per-round curves over seeds that the figures draw.
 
 #include <dpb/core/error.hpp>
 #include <dpb/detail/text.hpp>
@@ -145,6 +146,58 @@ inline std::vector<summary_row> summarize(const std::vector<run_result>& runs, s
     }
   }
   return rows;
+}
+
+/// Mean and sample standard deviation (divisor n − 1; 0 for a single value) over seeds of one
+/// metric at one round. The figures draw mean ± 0.5·std_dev.
+struct band {
+  double mean = 0.0;
+  double std_dev = 0.0;
+};
+
+/// One round of an algorithm's curves: the band of each metric over its seeds.
+struct round_bands {
+  band cosine;
+  band simple_regret;
+  band cumulative_regret;
+};
+
+/// The members of `round_bands` in `metric_names` order, e.g. `bands.*metric_bands[m]`.
+inline constexpr std::array<band round_bands::*, 3> metric_bands = {&round_bands::cosine, &round_bands::simple_regret,
+                                                                    &round_bands::cumulative_regret};
+
+/// One algorithm's curves over rounds 1, …, T: `rounds[t - 1]` holds round t.
+struct curve {
+  std::string algorithm;
+  std::vector<round_bands> rounds;
+};
+
+/// The curves of `runs` for each of `algorithms` that has runs, in the order of `algorithms`; at
+/// each round the values of the algorithm's runs in the order they come in `runs`. Requires the
+/// runs of one algorithm to have one length.
+inline std::vector<curve> curves(const std::vector<run_result>& runs, const std::vector<std::string>& algorithms) {
+  std::vector<curve> out;
+  for (const std::string& algorithm : algorithms) {
+    std::vector<const run_result*> mine;
+    for (const run_result& r : runs)
+      if (r.algorithm == algorithm) mine.push_back(&r);
+    if (mine.empty()) continue;
+    const std::size_t t = mine.front()->records.size();
+    for (const run_result* r : mine)
+      if (r->records.size() != t)
+        dpb::detail::fail("dpb::sim::curves", algorithm, " seed ", r->seed, " has ", r->records.size(),
+                          " rounds but seed ", mine.front()->seed, " has ", t);
+    curve c{algorithm, std::vector<round_bands>(t)};
+    std::vector<double> v;
+    for (std::size_t i = 0; i < t; ++i)
+      for (std::size_t m = 0; m < metric_bands.size(); ++m) {
+        v.clear();
+        for (const run_result* r : mine) v.push_back(metric_value(r->records[i], m));
+        c.rounds[i].*metric_bands[m] = {stats::mean(v), v.size() >= 2 ? stats::sample_std(v) : 0.0};
+      }
+    out.push_back(std::move(c));
+  }
+  return out;
 }
 
 /// Writes summary.csv: the header, then the rows in order.
