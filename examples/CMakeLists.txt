@@ -5,15 +5,21 @@ target_link_libraries(quickstart PRIVATE dpb::dpb dpb_warnings)
 # The paper's simulation results, Figures 2–4 (docs/reproduction.md). Environments and baselines
 # that this build has are compiled in; the others are reported as skipped.
 find_package(CLI11 CONFIG REQUIRED)
+# The program's parts, by job (examples/reproduce/main.cpp says which does what); the source hash
+# of the cell fingerprints covers them and the headers they include.
+set(dpb_reproduce_sources reproduce/main.cpp reproduce/settings.cpp reproduce/experiments.cpp
+    reproduce/figures.cpp reproduce/report.cpp)
+file(GLOB dpb_reproduce_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/reproduce/*.hpp)
 file(GLOB_RECURSE dpb_reproduce_inputs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/*.hpp
      ${PROJECT_SOURCE_DIR}/src/*.cpp ${PROJECT_SOURCE_DIR}/src/*.hpp)
 add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/reproduce_generated/source_hash.hpp
                    COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
                            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/reproduce_generated/source_hash.hpp
                            -P ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_source_hash.cmake
-                   DEPENDS ${dpb_reproduce_inputs} reproduce.cpp reproduce_source_hash.cmake
+                   DEPENDS ${dpb_reproduce_inputs} ${dpb_reproduce_files} gnuplot.hpp reproduce_source_hash.cmake
                    COMMENT "Hashing the sources behind the reproduction's cell fingerprints")
-add_executable(reproduce reproduce.cpp ${CMAKE_CURRENT_BINARY_DIR}/reproduce_generated/source_hash.hpp)
+add_executable(reproduce ${dpb_reproduce_sources} ${CMAKE_CURRENT_BINARY_DIR}/reproduce_generated/source_hash.hpp)
 target_include_directories(reproduce PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/reproduce_generated)
 target_link_libraries(reproduce PRIVATE dpb::dpb dpb::driver dpb_warnings CLI11::CLI11)
 if(TARGET dpb::tosser)

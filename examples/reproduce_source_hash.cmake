@@ -1,10 +1,11 @@
 # Writes ${OUT}: a header defining DPB_REPRODUCE_SOURCE_HASH, the SHA-256 of every library header
-# and source under ${ROOT}/include and ${ROOT}/src and of examples/reproduce.cpp (paths and
-# contents, in sorted order). The reproduction program puts it into every cell's fingerprint, so
+# and source under ${ROOT}/include and ${ROOT}/src, of the program's files under
+# examples/reproduce/ and of the examples' gnuplot.hpp (paths and contents, in sorted order). The reproduction program puts it into every cell's fingerprint, so
 # cells computed by other code are computed again instead of being mixed into a resumed sweep.
 # Usage: cmake -DROOT=<source dir> -DOUT=<header> -P reproduce_source_hash.cmake
 file(GLOB_RECURSE files RELATIVE "${ROOT}" "${ROOT}/include/*.hpp" "${ROOT}/src/*.cpp" "${ROOT}/src/*.hpp")
-list(APPEND files examples/reproduce.cpp)
+file(GLOB reproduce_files RELATIVE "${ROOT}" "${ROOT}/examples/reproduce/*.cpp" "${ROOT}/examples/reproduce/*.hpp")
+list(APPEND files ${reproduce_files} examples/gnuplot.hpp)
 list(SORT files)
 set(all "")
 foreach(f IN LISTS files)

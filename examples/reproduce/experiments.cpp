@@ -1,0 +1,179 @@
+// The pools, the scenarios, and the table of algorithms (name → how its learner is built and run).
+
+#include "experiments.hpp"
+
+#include <dpb/baselines/paper_dpb.hpp>
+#include <dpb/core/error.hpp>
+#include <dpb/env/driver.hpp>
+#include <dpb/env/trajectory_store.hpp>
+#include <dpb/sim/random.hpp>
+#include <dpb/sim/simulated_user.hpp>
+
+#ifdef DPB_REPRODUCE_TOSSER
+#include <dpb/env/tosser.hpp>
+#endif
+#ifdef DPB_REPRODUCE_AVOIDING
+#include <dpb/env/avoiding.hpp>
+#endif
+#ifdef DPB_REPRODUCE_BASELINES
+#include <dpb/baselines.hpp>
+#endif
+
+#include <Eigen/Core>
+
+#include <array>
+#include <chrono>
+#include <iomanip>
+#include <iostream>
+#include <random>
+#include <utility>
+
+namespace reproduce {
+
+namespace {
+
+template <class Env>
+environment_data load_environment(const Env& env, const std::string& title, Eigen::Index n, const settings& s) {
+  const std::filesystem::path file = s.cache / dpb::env::trajectory_cache_name(env, n, s.pool_seed);
+  const auto start = std::chrono::steady_clock::now();
+  std::cerr << "pool " << Env::name << ": " << n << " trajectories (cache " << file.string() << ")\n";
+  dpb::pair_pool pool = dpb::env::make_pair_pool(env, n, s.pool_seed, file, s.threads, s.progress);
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cerr << "pool " << Env::name << ": ready in " << std::fixed << std::setprecision(1) << sec << " s\n";
+  return {std::string(Env::name), title, file.filename().string(), std::move(pool)};
+}
+
+/// The paper's abrupt jumps ‖Δθ*‖ for Driver (§7.2).
+constexpr std::array<double, 2> abrupt_jumps{1.267, 1.775};
+
+/// Runs `learner` through the experiment loop on the cell's scenario, against a simulated person.
+template <class Learner>
+std::vector<dpb::sim::round_record> run(Learner& learner, const cell_inputs& c) {
+  dpb::sim::simulated_user<> user(c.user_seed);
+  const dpb::sim::experiment_options o{c.s.rounds, c.s.batch};
+  return std::visit([&](const auto& scenario) { return dpb::sim::run_experiment(learner, scenario, user, o); },
+                    c.scenario);
+}
+
+#ifdef DPB_REPRODUCE_BASELINES
+/// The baselines' posterior samplers, with the schedule of the flags.
+dpb::mcmc_schedule schedule(const settings& s) { return {s.samples, s.burn_in, s.thin}; }
+dpb::adaptive_metropolis adaptive(const settings& s) { return dpb::adaptive_metropolis{schedule(s)}; }
+dpb::random_walk_metropolis walk(const settings& s) { return dpb::random_walk_metropolis{schedule(s)}; }
+#endif
+
+/// DPB as published (include/dpb/baselines/paper_dpb.hpp) with the settings of the flags, and the
+/// six baselines as the paper's code ran them (include/dpb/baselines/paper_baselines.hpp) with the
+/// posterior sampler's schedule from the flags.
+constexpr algorithm table[] = {
+    {"DPB",
+     [](const cell_inputs& c) {
+       dpb::paper_dpb l = dpb::make_paper_dpb(c.env.pool, c.s.dpb);
+       return run(l, c);
+     }},
+#ifdef DPB_REPRODUCE_BASELINES
+    {"Greedy",
+     [](const cell_inputs& c) {
+       dpb::greedy_learner l(c.env.pool, c.learner_seed, {}, {}, adaptive(c.s));
+       return run(l, c);
+     }},
+    {"Medoid",
+     [](const cell_inputs& c) {
+       dpb::medoid_learner l(c.env.pool, c.learner_seed, dpb::volume_removal{}, dpb::k_medoids{}, adaptive(c.s));
+       return run(l, c);
+     }},
+    {"DPP",
+     [](const cell_inputs& c) {
+       dpb::dpp_learner l(c.env.pool, c.learner_seed, dpb::volume_removal{}, dpb::greedy_k_dpp{}, adaptive(c.s));
+       return run(l, c);
+     }},
+    {"Information",
+     [](const cell_inputs& c) {
+       dpb::information_learner l(c.env.pool, c.learner_seed, {}, {}, walk(c.s));
+       return run(l, c);
+     }},
+    {"MaxRegret",
+     [](const cell_inputs& c) {
+       dpb::max_regret_learner l(c.env.pool, c.learner_seed, dpb::max_regret{}, dpb::top_b{}, walk(c.s));
+       return run(l, c);
+     }},
+    {"Random",
+     [](const cell_inputs& c) {
+       dpb::random_learner l(c.env.pool, c.learner_seed, {}, {}, adaptive(c.s));
+       return run(l, c);
+     }},
+#endif
+};
+
+}  // namespace
+
+std::vector<std::string> available_envs() {
+  std::vector<std::string> e{"driver"};
+#ifdef DPB_REPRODUCE_TOSSER
+  e.push_back("tosser");
+#endif
+#ifdef DPB_REPRODUCE_AVOIDING
+  e.push_back("avoiding");
+#endif
+  return e;
+}
+
+environment_data make_environment(const std::string& name, const settings& s) {
+  if (name == "driver") return load_environment(dpb::env::driver{}, "Driver", s.driver_trajectories, s);
+#ifdef DPB_REPRODUCE_TOSSER
+  if (name == "tosser") return load_environment(dpb::env::tosser{}, "Tosser", s.tosser_trajectories, s);
+#endif
+#ifdef DPB_REPRODUCE_AVOIDING
+  if (name == "avoiding") return load_environment(dpb::env::avoiding{}, "Avoiding", s.avoiding_trajectories, s);
+#endif
+  throw dpb::invalid_argument("reproduce: environment " + name + " is not built into this program");
+}
+
+std::vector<experiment> figure_experiments(const std::string& figure) {
+  if (figure == "figure2") return {{figure, "driver", "smooth"}, {figure, "tosser", "smooth"}, {figure, "avoiding", "smooth"}};
+  if (figure == "figure3") return {{figure, "driver", "abrupt"}};
+  if (figure == "figure4") return {{figure, "avoiding", "static"}};
+  throw dpb::invalid_argument("reproduce: --figure " + figure + " must be 2, 3 or 4");
+}
+
+scenario_instance make_scenario(const experiment& e, std::uint64_t seed, const settings& s) {
+  const Eigen::Index d = 4;
+  const std::size_t hold = scaled_rounds(s, 30), tail = scaled_rounds(s, 120);
+  if (e.scenario == "smooth" || e.scenario == "static") {
+    std::mt19937_64 rng(dpb::sim::derive_seed("scenario/" + e.env, seed));
+    auto smooth = dpb::sim::smooth_scenario::random(d, rng, 10, hold, tail);
+    if (e.scenario == "smooth") return smooth;
+    return dpb::sim::static_scenario(smooth.points().front(), smooth.rounds());
+  }
+  std::mt19937_64 rng(dpb::sim::derive_seed("abrupt/" + e.env, seed));
+  const std::size_t c1 = scaled_rounds(s, 100), c2 = scaled_rounds(s, 200), t = scaled_rounds(s, 300);
+  return dpb::sim::abrupt_scenario::random(d, rng, abrupt_jumps, {c1, c2}, t);
+}
+
+std::vector<std::size_t> change_points(const scenario_instance& sc) {
+  return std::visit([](const auto& scenario) { return scenario.change_points(); }, sc);
+}
+
+std::vector<double> jumps(const scenario_instance& sc) {
+  const std::vector<Eigen::VectorXd>* thetas = nullptr;  // the successive values of θ*
+  if (const auto* smooth = std::get_if<dpb::sim::smooth_scenario>(&sc)) thetas = &smooth->points();
+  if (const auto* abrupt = std::get_if<dpb::sim::abrupt_scenario>(&sc)) thetas = &abrupt->thetas();
+  std::vector<double> j;
+  if (thetas != nullptr)
+    for (std::size_t k = 1; k < thetas->size(); ++k) j.push_back(((*thetas)[k] - (*thetas)[k - 1]).norm());
+  return j;
+}
+
+std::vector<std::string> available_algorithms() {
+  std::vector<std::string> names;
+  for (const algorithm& a : table) names.emplace_back(a.name);
+  return names;
+}
+
+std::vector<dpb::sim::round_record> run_algorithm(std::string_view name, const cell_inputs& cell) {
+  for (const algorithm& a : table)
+    if (a.name == name) return a.run(cell);
+  throw dpb::invalid_argument("reproduce: algorithm " + std::string(name) + " is not built into this program");
+}
+
+}  // namespace reproduce

@@ -1,0 +1,32 @@
+// The settings' derived values and each cell's fingerprint.
+
+#include "settings.hpp"
+
+#include "source_hash.hpp"  // DPB_REPRODUCE_SOURCE_HASH, written by the build
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace reproduce {
+
+std::size_t scaled_rounds(const settings& s, std::size_t r) {
+  return std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(static_cast<double>(r) * s.schedule_scale)));
+}
+
+std::string_view source_hash() { return DPB_REPRODUCE_SOURCE_HASH; }
+
+std::string fingerprint(const settings& s, const std::string& algorithm, const std::string& set_name) {
+  std::ostringstream f;
+  f.precision(17);  // the style of every fingerprint so far (dpb::detail::message's)
+  f << "reproduce/1 code=" << source_hash() << " rounds=" << s.rounds << " batch=" << s.batch
+    << " schedule=" << s.schedule_scale << " set=" << set_name;
+  if (algorithm == "DPB")
+    f << " gamma=" << s.dpb.gamma << " lambda=" << s.dpb.lambda << " delta=" << s.dpb.delta << " S=" << s.dpb.S
+      << " D=" << s.dpb.D << " c_mu=" << s.dpb.c_mu << " alpha_scale=" << s.dpb.alpha_scale;
+  else
+    f << " samples=" << s.samples << " burn_in=" << s.burn_in << " thin=" << s.thin;
+  return f.str();
+}
+
+}  // namespace reproduce
