@@ -282,8 +282,9 @@ class tosser {
   /// never reuses a cached set.
   std::string parameters() const {
     std::ostringstream p;
-    p << "tosser features v1; mujoco " << mj_versionString() << "; model fnv1a64=" << dpb::detail::hex_u64(model_hash_)
-      << " bytes=" << model_bytes_ << "; steps=" << steps << " record=[" << record_from << "," << steps
+    p << "tosser features v1; mujoco " << mj_versionString()
+      << "; model fnv1a64=" << dpb::detail::hex_u64(model_hash_) << " bytes=" << model_bytes_ << "; steps=" << steps
+      << " record=[" << record_from << "," << steps
       << "); ctrl (c0,c1) steps [" << first_phase << "," << second_phase << "), (c2,c3) [" << second_phase << ","
       << controls_end << "), 0 otherwise; inputs via uniform_real(mt19937_64(item_seed)):";
     for (std::size_t k = 0; k < joint_names.size(); ++k)
