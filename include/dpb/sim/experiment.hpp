@@ -14,7 +14,9 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <concepts>
 #include <cstddef>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -36,6 +38,15 @@ struct experiment_options {
   Eigen::Index batch = 10;  ///< b, queries per ask; the last batch is shortened to end at T
 };
 
+/// A `preference_learner` that holds its pool and the trajectory set behind it, as
+/// dpb::preference_bandit and the baselines do on a pair_pool: `pool().features()` is Φ (d×N) and
+/// `pool().candidates()` the queries X (d×K).
+template <class L>
+concept learner_with_trajectories = preference_learner<L> && requires(const L& l) {
+  { l.pool().features() } -> std::convertible_to<const Eigen::MatrixXd&>;
+  { l.pool().candidates() } -> std::convertible_to<const Eigen::MatrixXd&>;
+};
+
 /// Runs `learner` for T rounds: each batch asks b queries, the `user` answers query s (the s-th
 /// round) under θ*_s of the `scenario`, and the learner is told the batch; a batch of b advances t
 /// by b. Returns one `round_record` per round 1, …, T. Within a batch m_CS and m_SR use the
@@ -53,12 +64,12 @@ std::vector<round_record> run_experiment(Learner& learner, const Scenario& scena
   constexpr std::string_view who = "dpb::sim::run_experiment";
   const Eigen::Index d = scenario.dim();
   if (learner.dim() != d || trajectories.rows() != d || candidates.rows() != d)
-    detail::fail(who, "dimensions disagree: learner ", learner.dim(), ", scenario ", d, ", trajectories ",
+    dpb::detail::fail(who, "dimensions disagree: learner ", learner.dim(), ", scenario ", d, ", trajectories ",
                  trajectories.rows(), ", candidates ", candidates.rows());
   if (trajectories.cols() == 0 || candidates.cols() == 0)
-    detail::fail(who, "trajectories has ", trajectories.cols(), " and candidates ", candidates.cols(),
+    dpb::detail::fail(who, "trajectories has ", trajectories.cols(), " and candidates ", candidates.cols(),
                  " columns; both need at least 1");
-  if (options.batch < 1) detail::fail(who, "batch = ", options.batch, " must be >= 1");
+  if (options.batch < 1) dpb::detail::fail(who, "batch = ", options.batch, " must be >= 1");
   const std::size_t total = options.rounds != 0 ? options.rounds : scenario.rounds();
 
   // What depends only on θ*_t (its best trajectory's value, its best query's value) is computed
@@ -84,11 +95,12 @@ std::vector<round_record> run_experiment(Learner& learner, const Scenario& scena
     const auto b = static_cast<Eigen::Index>(std::min<std::size_t>(static_cast<std::size_t>(options.batch), total - t));
     const std::vector<query> queries = learner.ask(b);
     if (static_cast<Eigen::Index>(queries.size()) != b)
-      detail::fail(who, "the learner returned ", queries.size(), " queries for a batch of ", b);
+      dpb::detail::fail(who, "the learner returned ", queries.size(), " queries for a batch of ", b);
     labels.assign(queries.size(), 0);
     regrets.assign(queries.size(), 0.0);
     for (std::size_t i = 0; i < queries.size(); ++i) {
-      if (queries[i].x.size() != d) detail::fail(who, "query ", i, " has size ", queries[i].x.size(), " but d = ", d);
+      if (queries[i].x.size() != d)
+        dpb::detail::fail(who, "query ", i, " has size ", queries[i].x.size(), " but d = ", d);
       const Eigen::VectorXd& theta = scenario.theta(t + i + 1);
       track(theta);
       labels[i] = user.answer(queries[i].x, theta);
@@ -107,6 +119,17 @@ std::vector<round_record> run_experiment(Learner& learner, const Scenario& scena
     t += queries.size();
   }
   return records;
+}
+
+/// `run_experiment` above with the trajectories and the candidates the learner's own pool holds:
+/// m_SR over `learner.pool().features()`, the best query of m_CR over `learner.pool().candidates()`.
+/// Requires a pool whose candidates stay fixed during the run (pair_pool); for a pool that
+/// changes them, pass the candidates to measure against to the overload above.
+template <learner_with_trajectories Learner, scenario Scenario, user_model User, link_function Link = logistic_link>
+std::vector<round_record> run_experiment(Learner& learner, const Scenario& scenario, User& user,
+                                         experiment_options options = {}, const Link& link = {}) {
+  const auto& pool = learner.pool();
+  return run_experiment(learner, scenario, user, pool.features(), pool.candidates(), options, link);
 }
 
 }  // namespace dpb::sim
