@@ -278,7 +278,29 @@ class bayesian_learner {
                           "and present exactly when round > 0");
     if (theta_.size() != d_ || !theta_.allFinite() || theta_.norm() > 1.0 + 1e-12)
       detail::fail_format(where, "theta must hold d = ", d_, " finite entries with norm <= 1");
+    for (Eigen::Index s = 0; s < n; ++s)
+      if (!(answers_.queries().col(s).norm() <= query_bound_))
+        detail::fail_format(where, "answer ", s, " has norm ", answers_.queries().col(s).norm(), ", beyond the ",
+                            query_bound_, " that tell accepts");
     fill_weights();
+    // The samples lie in the unit ball and their densities and θ̂ are what they give.
+    target f{*this};
+    for (Eigen::Index j = 0; j < m; ++j) {
+      if (!(posterior_.w.col(j).norm() <= 1.0 + 1e-12))
+        detail::fail_format(where, "posterior sample ", j, " lies outside the unit ball");
+      const double density = f(posterior_.w.col(j));
+      if (!(density == posterior_.log_density(j)) && !(std::isnan(density) && std::isnan(posterior_.log_density(j))))
+        detail::fail_format(where, "the log density of posterior sample ", j, " is ", posterior_.log_density(j),
+                            " but the answers give ", density);
+    }
+    if (m > 0) {
+      const Eigen::VectorXd mean = posterior_.w.rowwise().mean();
+      const double norm = mean.norm();
+      if (theta_ != (norm > 0.0 ? Eigen::VectorXd(mean / norm) : Eigen::VectorXd::Zero(d_)))
+        detail::fail_format(where, "theta is not the normalised mean of the posterior samples");
+    } else if (theta_.norm() != 0.0) {
+      detail::fail_format(where, "theta must be 0 before the first answer");
+    }
   }
 
   Pool pool_;

@@ -148,6 +148,8 @@ class discounted_mle {
     /// The gradient of eq. (5) at the point of the last pass: the θ the last `solve` returned,
     /// or the θ given to `evaluate`.
     const Eigen::VectorXd& gradient() const noexcept { return here.g; }
+    /// The KKT residual ‖∇ + νθ‖ at that point.
+    double residual() const noexcept { return here.residual; }
 
    private:
     point here, trial;
@@ -164,6 +166,17 @@ class discounted_mle {
   void evaluate(const X& x, const R& r, const W& w, const Eigen::VectorXd& theta, workspace& ws,
                 const aged_answer_model& aged = {}) const {
     evaluate(x, r, w, theta, ws.here, aged);
+  }
+
+  /// Whether θ solves eq. (5) as `solve` would return it: its KKT residual within the rounding
+  /// floor 10⁻⁷ · (1 + Σ_s w_s ‖X_s‖ + the aged answers' Σ w‖X‖) at which `solve` stops. Leaves
+  /// `ws` as `evaluate` does.
+  template <class X, class R, class W>
+  bool is_solution(const X& x, const R& r, const W& w, const Eigen::VectorXd& theta, workspace& ws,
+                   const aged_answer_model& aged = {}) const {
+    evaluate(x, r, w, theta, ws.here, aged);
+    const double scale = 1.0 + detail::weighted_norms(x, w, ws.norms) + (aged.empty() ? 0.0 : aged.scale);
+    return ws.here.residual <= 1e-7 * scale;
   }
 
   /// The Hessian of eq. (5), X diag(w_s μ̇(X_sᵀθ)) Xᵀ + λI (+ Q of `aged`), at the point of the

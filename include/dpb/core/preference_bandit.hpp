@@ -18,6 +18,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
@@ -327,9 +328,13 @@ class preference_bandit {
     const Eigen::Index n = history_.size();
     if (history_.dim() != d_) detail::fail_format(where, "the answers have dimension ", history_.dim(), ", not d = ", d_);
     if (t_ < std::size_t(n)) detail::fail_format(where, "round = ", t_, " is below the ", n, " answers kept");
-    for (Eigen::Index s = 0; s < n; ++s)
+    for (Eigen::Index s = 0; s < n; ++s) {
       if (history_.labels()(s) != 0.0 && history_.labels()(s) != 1.0)
         detail::fail_format(where, "answer ", s, " has label ", history_.labels()(s), ", not 0 or 1");
+      if (!(history_.queries().col(s).norm() <= query_bound_))
+        detail::fail_format(where, "answer ", s, " has norm ", history_.queries().col(s).norm(), ", beyond the ",
+                            query_bound_, " that tell accepts");
+    }
     if (theta_.size() != d_ || !theta_.allFinite() || theta_.norm() > options_.S * (1.0 + 1e-12))
       detail::fail_format(where, "theta must hold d = ", d_, " finite entries with norm <= S = ", options_.S);
     if (!(multiplier_ >= 0.0) || !std::isfinite(multiplier_))
@@ -347,14 +352,27 @@ class preference_bandit {
                           " matrix and a finite scale >= 0");
     if (!model && (aged_model_.Q.size() != 0 || aged_model_.scale != 0.0 || aged_ > 0))
       detail::fail_format(where, "the aged answers' model is empty but aged = ", aged_);
+    if (model && ((aged_model_.Q - aged_model_.Q.transpose()).norm() > 1e-12 * aged_model_.Q.norm() ||
+                  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(aged_model_.Q, Eigen::EigenvaluesOnly)
+                          .eigenvalues()
+                          .minCoeff() < -1e-12 * aged_model_.Q.norm()))
+      detail::fail_format(where, "the aged answers' Q must be symmetric positive semi-definite");
+    if (n == 0 && (theta_.norm() != 0.0 || multiplier_ != 0.0))
+      detail::fail_format(where, "theta and multiplier must be 0 before the first answer");
     design_.assign(std::move(v));
     warm_ = false;
-    if constexpr (geometric) {
-      if (n > 0) {  // the learner continues bit-identically
-        fill_weights();
-        estimator_.evaluate(summed_queries(), summed_labels(), weights_, theta_, scratch_, aged_model_);
-        keep_derivatives();
+    if (n > 0) {  // θ̂ must be eq. (5)'s solution for what was loaded; what the last solve left, recomputed
+      fill_weights();
+      bool solution = false;
+      try {
+        solution = estimator_.is_solution(summed_queries(), summed_labels(), weights_, theta_, scratch_, aged_model_);
+      } catch (const numerical_error& e) {
+        detail::fail_format(where, "eq. (5) cannot be evaluated at the loaded theta: ", e.what());
       }
+      if (!solution)
+        detail::fail_format(where, "theta is not the solution of eq. (5) for the answers kept (KKT residual ",
+                            scratch_.residual(), ")");
+      keep_derivatives();
     }
   }
 
