@@ -2,12 +2,17 @@ find_package(Catch2 2 REQUIRED)
 include(Catch)
 
 # dpb_add_test(<name> SOURCES <cpp...> [LIBRARIES <targets...>] [LABELS <labels...>])
-# One executable; one CTest entry per TEST_CASE.
+# One executable; one CTest entry per TEST_CASE. Under DPB_SANITIZE the cases tagged [long]
+# (Monte Carlo runs of minutes there, each also run in the default build) are not registered.
 function(dpb_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE dpb::dpb dpb_warnings Catch2::Catch2WithMain ${ARG_LIBRARIES})
-  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS "${ARG_LABELS}")
+  if(DPB_SANITIZE)
+    catch_discover_tests(${name} TEST_PREFIX "${name}:" TEST_SPEC "~[long]" PROPERTIES LABELS "${ARG_LABELS}")
+  else()
+    catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS "${ARG_LABELS}")
+  endif()
 endfunction()
 
 # Under DPB_SANITIZE (the asan preset) every suite that needs neither MuJoCo nor OMPL/Embree

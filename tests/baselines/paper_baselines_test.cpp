@@ -63,13 +63,13 @@ void check_learns(const char* name) {
 
 }  // namespace
 
-TEST_CASE("Greedy learns a static preference", "[baselines][learning]") { check_learns<dpb::greedy_learner>("greedy"); }
-TEST_CASE("Medoid learns a static preference", "[baselines][learning]") { check_learns<dpb::medoid_learner>("medoid"); }
-TEST_CASE("DPP learns a static preference", "[baselines][learning]") { check_learns<dpb::dpp_learner>("dpp"); }
-TEST_CASE("Information learns a static preference", "[baselines][learning]") {
+TEST_CASE("Greedy learns a static preference", "[baselines][learning][long]") { check_learns<dpb::greedy_learner>("greedy"); }
+TEST_CASE("Medoid learns a static preference", "[baselines][learning][long]") { check_learns<dpb::medoid_learner>("medoid"); }
+TEST_CASE("DPP learns a static preference", "[baselines][learning][long]") { check_learns<dpb::dpp_learner>("dpp"); }
+TEST_CASE("Information learns a static preference", "[baselines][learning][long]") {
   check_learns<dpb::information_learner>("information");
 }
-TEST_CASE("Max Regret learns a static preference", "[baselines][learning]") {
+TEST_CASE("Max Regret learns a static preference", "[baselines][learning][long]") {
   check_learns<dpb::max_regret_learner>("max regret");
 }
-TEST_CASE("Random learns a static preference", "[baselines][learning]") { check_learns<dpb::random_learner>("random"); }
+TEST_CASE("Random learns a static preference", "[baselines][learning][long]") { check_learns<dpb::random_learner>("random"); }

@@ -125,7 +125,7 @@ TEST_CASE("random-walk Metropolis, published settings: 1-D logistic posterior ma
   CHECK(d < crit);
 }
 
-TEST_CASE("random-walk Metropolis: 2-D logistic posterior on the disk matches quadrature", "[baselines][sampler]") {
+TEST_CASE("random-walk Metropolis: 2-D logistic posterior on the disk matches quadrature", "[baselines][sampler][long]") {
   const ball_posterior f = disk_problem(true);
   const dpb_test::disk_reference ref([&](const Eigen::Vector2d& w) { return f.density(w); });
   std::mt19937_64 rng{Catch::rngSeed()};
@@ -153,7 +153,7 @@ TEST_CASE("random-walk Metropolis: one long thinned chain, means within batch-me
   }
 }
 
-TEST_CASE("adaptive Metropolis: 2-D min(1, e^z) posterior on the disk matches quadrature", "[baselines][sampler]") {
+TEST_CASE("adaptive Metropolis: 2-D min(1, e^z) posterior on the disk matches quadrature", "[baselines][sampler][long]") {
   // With the published initial covariance I/10000 the first 1000 steps move ~0.01 each, so the
   // chain is only mixed well after the adaptation has started: burn-in 3000 here (see
   // docs/baselines.md on the published 1000).
@@ -164,7 +164,7 @@ TEST_CASE("adaptive Metropolis: 2-D min(1, e^z) posterior on the disk matches qu
   check_disk(independent_draws(sampler, f, 2, 2000, rng), ref);
 }
 
-TEST_CASE("adaptive Metropolis, normalised: the direction follows the posterior's angle marginal", "[baselines][sampler]") {
+TEST_CASE("adaptive Metropolis, normalised: the direction follows the posterior's angle marginal", "[baselines][sampler][long]") {
   const ball_posterior f = disk_problem(false);
   const dpb_test::disk_reference ref([&](const Eigen::Vector2d& w) { return f.density(w); });
   std::mt19937_64 rng{Catch::rngSeed()};

@@ -120,7 +120,9 @@ tally hammer(int calls, std::uint64_t seed) {
 TEMPLATE_TEST_CASE("strong guarantee: random valid and invalid calls never change a learner they are refused by",
                    "[io][errors][reliability]", dpb::discounted_bandit, dpb::greedy_learner, dpb::medoid_learner,
                    dpb::dpp_learner, dpb::information_learner, dpb::max_regret_learner, dpb::random_learner) {
-  const tally t = hammer<TestType>(std::is_same_v<TestType, dpb::discounted_bandit> ? 3000 : 1500,
+  // Medoid and DPP cluster the top 600 candidates in every ask, so they get fewer calls.
+  constexpr bool clustering = std::is_same_v<TestType, dpb::medoid_learner> || std::is_same_v<TestType, dpb::dpp_learner>;
+  const tally t = hammer<TestType>(std::is_same_v<TestType, dpb::discounted_bandit> ? 3000 : clustering ? 1000 : 1500,
                                    Catch::rngSeed() + 17);
   INFO("accepted " << t.accepted << ", refused " << t.refused);
   CHECK(t.accepted > 300);
