@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -101,7 +102,7 @@ struct splitmix64 {
 };
 
 // Bitwise CRC-32 (reflected polynomial 0xEDB88320, initial value and final xor 0xFFFFFFFF), the
-// checksum docs/env/pools.md names; independent of Boost.CRC which the code uses.
+// checksum of version 1 of the pool cache, to write such an old file.
 std::uint32_t crc32_bitwise(const unsigned char* p, std::size_t n) {
   std::uint32_t c = 0xFFFFFFFFu;
   for (std::size_t i = 0; i < n; ++i) {
@@ -109,6 +110,14 @@ std::uint32_t crc32_bitwise(const unsigned char* p, std::size_t n) {
     for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
   }
   return c ^ 0xFFFFFFFFu;
+}
+
+// 64-bit FNV-1a (offset basis 0xcbf29ce484222325, prime 0x100000001b3), the checksum that
+// docs/formats/pool-cache.md names, written from its definition rather than with dpb's copy.
+std::uint64_t fnv1a64_reference(const unsigned char* p, std::size_t n) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 0x100000001b3ULL;
+  return h;
 }
 
 std::uint64_t le(const std::vector<unsigned char>& b, std::size_t at, int width) {
@@ -282,12 +291,12 @@ TEST_CASE("trajectory cache: same seed, same bytes, in the documented layout", "
   CHECK(ba == bb);
   CHECK(fa == fb);
 
-  // Layout of docs/env/pools.md, read back field by field.
+  // Layout of docs/formats/pool-cache.md, read back field by field.
   const std::string params = env.parameters();
   std::size_t at = 0;
   CHECK(std::string(ba.begin(), ba.begin() + 8) == "DPBTRAJS");
   at += 8;
-  CHECK(le(ba, at, 4) == 1);  // version
+  CHECK(le(ba, at, 4) == 2);  // version
   at += 4;
   REQUIRE(le(ba, at, 4) == 6);
   CHECK(std::string(ba.begin() + 12 + 4, ba.begin() + 12 + 4 + 6) == "driver");
@@ -299,7 +308,7 @@ TEST_CASE("trajectory cache: same seed, same bytes, in the documented layout", "
   CHECK(le(ba, at + 8, 8) == 500);  // n
   CHECK(le(ba, at + 16, 8) == 4);  // d
   at += 24;
-  REQUIRE(ba.size() == at + 8 * 4 * 500 + 4);
+  REQUIRE(ba.size() == at + 8 * 4 * 500 + 8);
   for (const Eigen::Index i : {Eigen::Index{0}, Eigen::Index{321}})
     for (Eigen::Index r = 0; r < 4; ++r) {
       double x = 0;
@@ -307,10 +316,12 @@ TEST_CASE("trajectory cache: same seed, same bytes, in the documented layout", "
       std::memcpy(&x, &bits, 8);
       CHECK(x == fa(r, i));
     }
-  CHECK(le(ba, ba.size() - 4, 4) == crc32_bitwise(ba.data(), ba.size() - 4));
-  // The independent CRC-32 has the standard check value: "123456789" → 0xCBF43926.
-  const unsigned char digits[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
-  CHECK(crc32_bitwise(digits, 9) == 0xCBF43926u);
+  CHECK(le(ba, ba.size() - 8, 8) == fnv1a64_reference(ba.data(), ba.size() - 8));
+  // The independent FNV-1a-64 gives the published test vectors (Fowler, Noll, Vo).
+  const unsigned char a_letter[] = {'a'}, foobar[] = {'f', 'o', 'o', 'b', 'a', 'r'};
+  CHECK(fnv1a64_reference(a_letter, 0) == 0xcbf29ce484222325ULL);
+  CHECK(fnv1a64_reference(a_letter, 1) == 0xaf63dc4c8601ec8cULL);
+  CHECK(fnv1a64_reference(foobar, 6) == 0x85944171f73967e8ULL);
 
   // A hit reads the cache and generates nothing.
   std::atomic<long> calls{0};
@@ -391,10 +402,10 @@ TEST_CASE("trajectory cache: another version or key is regenerated with a messag
 
   // Another format version: not readable, but a cache, so it is regenerated.
   auto other_version = good;
-  other_version[8] = 2;
+  other_version[8] = 3;
   write_bytes(file, other_version);
-  CHECK_THROWS_WITH(dpb::env::read_trajectory_cache(file), Contains("has format version 2 but this build reads version 1"));
-  CHECK(regenerated(env, 20, 5, "format version 2") == original);
+  CHECK_THROWS_WITH(dpb::env::read_trajectory_cache(file), Contains("has format version 3 but this build reads version 2"));
+  CHECK(regenerated(env, 20, 5, "format version 3") == original);
   CHECK(bytes_of(file) == good);
 
   regenerated(env, 20, 6, "seed = 5 (requested 6)");
@@ -454,4 +465,117 @@ TEST_CASE("trajectory_cache_name: differs with every part of the key", "[env][st
   b.params = "p2";
   CHECK(dpb::env::trajectory_cache_name(a, 10, 1) != dpb::env::trajectory_cache_name(b, 10, 1));
   CHECK(dpb::env::trajectory_cache_name(a, 10, 1) != dpb::env::trajectory_cache_name(a, 10, 2));
+}
+
+namespace {
+
+// A pool cache file of format version 1 as that version wrote it: the layout of version 2 with
+// version = 1 and a 4-byte CRC-32 trailer instead of the 8-byte FNV-1a-64.
+std::vector<unsigned char> version1_cache(const dpb::env::trajectory_cache_key& key, const Eigen::MatrixXd& phi) {
+  std::vector<unsigned char> b;
+  auto put = [&](std::uint64_t v, int width) {
+    for (int i = 0; i < width; ++i) b.push_back(static_cast<unsigned char>(v >> (8 * i)));
+  };
+  b.insert(b.end(), {'D', 'P', 'B', 'T', 'R', 'A', 'J', 'S'});
+  put(1, 4);
+  put(key.env.size(), 4);
+  b.insert(b.end(), key.env.begin(), key.env.end());
+  put(key.parameters.size(), 4);
+  b.insert(b.end(), key.parameters.begin(), key.parameters.end());
+  put(key.seed, 8);
+  put(key.n, 8);
+  put(key.d, 8);
+  for (Eigen::Index k = 0; k < phi.size(); ++k) {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, phi.data() + k, 8);
+    put(bits, 8);
+  }
+  put(crc32_bitwise(b.data(), b.size()), 4);
+  return b;
+}
+
+}  // namespace
+
+TEST_CASE("pool cache: a version-1 file (CRC-32) is refused as another version and regenerated",
+          "[env][store][cache]") {
+  // The independent CRC-32 has the standard check value: "123456789" → 0xCBF43926.
+  const unsigned char digits[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
+  REQUIRE(crc32_bitwise(digits, 9) == 0xCBF43926u);
+
+  const temp_dir dir;
+  std::atomic<long> calls{0};
+  counting_env env;
+  env.calls = &calls;
+  const fs::path file = dir.path / "old.bin";
+  // The old file holds zeros under the right key, so a reader that took it for a current cache
+  // would return zeros instead of the generated set.
+  write_bytes(file, version1_cache({"counting", "p1", 5, 20, 3}, Eigen::MatrixXd::Zero(3, 20)));
+  CHECK_THROWS_AS(dpb::env::read_trajectory_cache(file), dpb::format_error);
+  CHECK_THROWS_WITH(dpb::env::read_trajectory_cache(file), Contains("has format version 1 but this build reads version 2"));
+
+  cerr_capture err;
+  const Eigen::MatrixXd phi = dpb::env::trajectory_features(env, 20, 5, file, 1, false);
+  CHECK_THAT(err.text.str(), Contains("was made for format version 1 (this build writes 2); regenerating it"));
+  CHECK(calls == 20);
+  CHECK(phi == dpb::env::generate_trajectory_features(env, 20, 5, 1, false));
+  CHECK(le(bytes_of(file), 8, 4) == 2);
+  CHECK(dpb::env::read_trajectory_cache(file).features == phi);
+}
+
+TEST_CASE("pool cache: the features read back are the generated ones, bit for bit", "[env][store][cache]") {
+  const temp_dir dir;
+  const dpb::env::driver env;
+  const Eigen::Index n = 1000;
+  const std::uint64_t seed = Catch::rngSeed();
+  const Eigen::MatrixXd generated = dpb::env::generate_trajectory_features(env, n, seed, 1, false);
+  const fs::path file = dir.path / dpb::env::trajectory_cache_name(env, n, seed);
+  const auto bytes = [](const Eigen::MatrixXd& m) {
+    return std::vector<unsigned char>(reinterpret_cast<const unsigned char*>(m.data()),
+                                      reinterpret_cast<const unsigned char*>(m.data() + m.size()));
+  };
+  const Eigen::MatrixXd written = dpb::env::trajectory_features(env, n, seed, file, 2, false);
+  const Eigen::MatrixXd read = dpb::env::trajectory_features(env, n, seed, file, 2, false);
+  CHECK(bytes(written) == bytes(generated));
+  CHECK(bytes(read) == bytes(generated));
+
+  // Any bit pattern survives the format, -0, subnormals, infinities and NaN payloads included.
+  Eigen::MatrixXd odd(2, 4);
+  odd << -0.0, std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::max(),
+      -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::lowest(), 1.0 / 3.0,
+      std::numeric_limits<double>::epsilon(), 0.0;
+  const std::uint64_t payload = 0x7ff8dead0000beefULL;
+  std::memcpy(odd.data() + 7, &payload, 8);
+  const fs::path odd_file = dir.path / "odd.bin";
+  dpb::env::write_trajectory_cache(odd_file, {"odd", "", 0, 4, 2}, odd);
+  CHECK(bytes(dpb::env::read_trajectory_cache(odd_file).features) == bytes(odd));
+  // The write left no temporary beside the files.
+  CHECK(std::distance(fs::directory_iterator(dir.path), fs::directory_iterator()) == 2);
+}
+
+TEST_CASE("pool cache: a refusal of the file system is a filesystem_error with the path", "[env][store][cache]") {
+  const temp_dir dir;
+  const fs::path blocker = dir.path / "blocker";
+  write_bytes(blocker, {'x'});  // a regular file where the cache's directory should be
+  const fs::path file = blocker / "set.bin";
+  counting_env env;
+  try {
+    dpb::env::write_trajectory_cache(file, {"counting", "p1", 5, 2, 3}, Eigen::MatrixXd::Zero(3, 2));
+    FAIL("no exception");
+  } catch (const fs::filesystem_error& e) {
+    INFO(e.what());
+    CHECK(e.path1() == blocker);
+    CHECK(e.code() != std::error_code{});
+    CHECK_THAT(e.what(), Contains("dpb::io::write_trajectory_cache"));
+  }
+  CHECK_THROWS_AS(dpb::env::trajectory_features(env, 2, 5, file, 1, false), fs::filesystem_error);
+  CHECK(bytes_of(blocker) == std::vector<unsigned char>{'x'});
+}
+
+TEST_CASE("trajectory_cache_name: the hash is the high half of FNV-1a-64 of the parameters", "[env][store]") {
+  counting_env env;
+  env.params = "some parameters, v1";
+  const std::uint64_t h = fnv1a64_reference(reinterpret_cast<const unsigned char*>(env.params.data()), env.params.size());
+  char hex[9];
+  std::snprintf(hex, sizeof hex, "%08x", static_cast<unsigned>(h >> 32));
+  CHECK(dpb::env::trajectory_cache_name(env, 10, 7) == std::string("counting-n10-seed7-") + hex + ".bin");
 }
