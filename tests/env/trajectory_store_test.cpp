@@ -568,6 +568,16 @@ TEST_CASE("pool cache: a refusal of the file system is a filesystem_error with t
     CHECK_THAT(e.what(), Contains("dpb::io::write_trajectory_cache"));
   }
   CHECK_THROWS_AS(dpb::env::trajectory_features(env, 2, 5, file, 1, false), fs::filesystem_error);
+  // A name the file system cannot hold (longer than NAME_MAX): the open of the file fails.
+  try {
+    dpb::env::write_trajectory_cache(dir.path / (std::string(300, 'a') + ".bin"), {"counting", "p1", 5, 2, 3},
+                                     Eigen::MatrixXd::Zero(3, 2));
+    FAIL("no exception");
+  } catch (const fs::filesystem_error& e) {
+    INFO(e.what());
+    CHECK(e.path1().parent_path() == dir.path);
+    CHECK(e.code() == std::errc::filename_too_long);
+  }
   CHECK(bytes_of(blocker) == std::vector<unsigned char>{'x'});
 }
 

@@ -240,3 +240,78 @@ TEST_CASE("format_double: shortest text that reads back exactly", "[sim][results
   CHECK(dpb::sim::format_double(0.1) == "0.1");
   CHECK(dpb::sim::format_double(std::nan("")).empty());
 }
+
+TEST_CASE("save_cell: the documented line layout, byte for byte", "[sim][sweep]") {
+  const fs::path dir = scratch("layout");
+  const dpb::sim::cell c{"f", "e", "A", 3, "settings 1"};
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<dpb::sim::round_record> records{{1, 0.5, 0.25, 0.125}, {2, -0.0, 1e-300, 0.1}, {3, nan, 2.0, 3.0}};
+  dpb::sim::save_cell(dir, c, records);
+  // docs/formats/sweep-cells.md: magic, fingerprint, columns, one row per round (shortest
+  // round-trip decimals, NaN as an empty field), the end line with the row count.
+  CHECK(slurp(dir / "f" / "e" / "cells" / "A-seed3.csv") ==
+        "# dpb sim cell v1\n"
+        "# settings 1\n"
+        "round,cosine,simple_regret,cumulative_regret\n"
+        "1,0.5,0.25,0.125\n"
+        "2,-0,1e-300,0.1\n"
+        "3,,2,3\n"
+        "# end 3\n");
+  const auto back = dpb::sim::load_cell(dir, c);
+  REQUIRE(back);
+  REQUIRE(back->size() == 3);
+  CHECK(std::signbit((*back)[1].cosine));
+  CHECK(std::isnan((*back)[2].cosine));
+  CHECK((*back)[0] == records[0]);
+  CHECK((*back)[1] == records[1]);
+  // No temporary file is left beside the cell.
+  CHECK(std::distance(fs::directory_iterator(dir / "f" / "e" / "cells"), fs::directory_iterator()) == 1);
+
+  // A cell file of another format version is not used.
+  std::string text = slurp(dpb::sim::cell_file(dir, c));
+  text.replace(text.find("v1"), 2, "v2");
+  {
+    std::ofstream out(dpb::sim::cell_file(dir, c), std::ios::binary | std::ios::trunc);
+    out << text;
+  }
+  std::string why;
+  CHECK_FALSE(dpb::sim::load_cell(dir, c, &why));
+  CHECK(why == "not a cell file of this version");
+  fs::remove_all(dir);
+}
+
+TEST_CASE("save_cell: a refusal of the file system is a filesystem_error with the path", "[sim][sweep]") {
+  const fs::path dir = scratch("refused");
+  {
+    std::ofstream blocker(dir / "f", std::ios::binary);  // a regular file where a directory should be
+    blocker << 'x';
+  }
+  const std::vector<dpb::sim::round_record> records{{1, 0.5, 0.25, 0.125}};
+  try {
+    dpb::sim::save_cell(dir, dpb::sim::cell{"f", "e", "A", 0, ""}, records);
+    FAIL("no exception");
+  } catch (const fs::filesystem_error& e) {
+    INFO(e.what());
+    CHECK(e.path1() == dir / "f" / "e" / "cells");
+    CHECK(e.code() != std::error_code{});
+  }
+  // A name the file system cannot hold (longer than NAME_MAX): the open of the file fails.
+  try {
+    dpb::sim::save_cell(dir, dpb::sim::cell{"g", "e", std::string(300, 'a'), 0, ""}, records);
+    FAIL("no exception");
+  } catch (const fs::filesystem_error& e) {
+    INFO(e.what());
+    CHECK(e.path1().parent_path() == dir / "g" / "e" / "cells");
+    CHECK(e.code() == std::errc::filename_too_long);
+  }
+  // The sweep passes it on.
+  dpb::sim::sweep_options o;
+  o.directory = dir;
+  o.threads = 1;
+  o.progress = false;
+  const std::vector<dpb::sim::cell> cells{{"f", "e", "A", 0, ""}};
+  CHECK_THROWS_AS(dpb::sim::run_sweep(std::span<const dpb::sim::cell>(cells),
+                                      [&](const dpb::sim::cell&) { return records; }, o),
+                  fs::filesystem_error);
+  fs::remove_all(dir);
+}

@@ -1,21 +1,20 @@
 #pragma once
 /// \file
 /// `dpb::sim::run_sweep`: the cells of an experiment sweep, in parallel, sharded and resumable.
+/// The cell files themselves are io/sweep_cells.hpp.
 
 #include <dpb/core/error.hpp>
 #include <dpb/detail/parallel.hpp>
 #include <dpb/detail/progress.hpp>
+#include <dpb/io/sweep_cells.hpp>
 #include <dpb/sim/experiment.hpp>
 #include <dpb/sim/results.hpp>
 
-#include <array>
 #include <atomic>
-#include <charconv>
 #include <cstddef>
 #include <cstdint>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -24,107 +23,32 @@
 #include <sstream>
 #include <string>
 #include <string_view>
-#include <system_error>
 #include <vector>
 
 namespace dpb::sim {
 
-/// One independent run of a sweep: an algorithm on one (figure, environment) for one seed.
-/// `fingerprint` is everything else the result depends on (hyper-parameters, rounds, batch,
-/// the pool's parameters), one line of text; a stored cell with another fingerprint is stale.
-struct cell {
-  std::string figure;
-  std::string env;
-  std::string algorithm;
-  std::uint64_t seed = 0;
-  std::string fingerprint;
-};
+/// One independent run of a sweep (figure, environment, algorithm, seed, fingerprint); see
+/// dpb::io::sweep_cell.
+using cell = dpb::io::sweep_cell;
 
 /// Where a cell's result is kept: <directory>/<figure>/<env>/cells/<algorithm>-seed<seed>.csv.
 inline std::filesystem::path cell_file(const std::filesystem::path& directory, const cell& c) {
-  return directory / c.figure / c.env / "cells" / (c.algorithm + "-seed" + std::to_string(c.seed) + ".csv");
+  return dpb::io::sweep_cell_file(directory, c);
 }
 
-namespace detail {
-
-inline constexpr std::string_view cell_magic = "# dpb sim cell v1";
-
-inline void check_cell(const cell& c) {
-  constexpr std::string_view who = "dpb::sim::cell";
-  for (std::string_view part : {std::string_view(c.figure), std::string_view(c.env), std::string_view(c.algorithm)})
-    if (part.empty() || part.find_first_of("/\\,\n\r") != std::string_view::npos || part == "." || part == "..")
-      dpb::detail::fail(who, "name \"", part, "\" must be non-empty without '/', '\\', ',' or a line break");
-  if (c.fingerprint.find_first_of("\n\r") != std::string::npos)
-    dpb::detail::fail(who, "fingerprint of ", c.algorithm, " must be one line");
-}
-
-}  // namespace detail
-
-/// Writes a cell's records to its file atomically: into a temporary file beside it, then renamed,
-/// so an interrupted write never leaves a file that looks complete.
+/// Writes a cell's records to its file atomically (dpb::io::write_sweep_cell, the format of
+/// docs/formats/sweep-cells.md). Throws std::filesystem::filesystem_error when the file system
+/// refuses.
 inline void save_cell(const std::filesystem::path& directory, const cell& c, const std::vector<round_record>& records) {
-  detail::check_cell(c);
-  const std::filesystem::path file = cell_file(directory, c);
-  std::filesystem::create_directories(file.parent_path());
-  std::filesystem::path tmp = file;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) dpb::detail::fail("dpb::sim::save_cell", "cannot open ", tmp.string(), " for writing");
-    out << detail::cell_magic << '\n' << "# " << c.fingerprint << '\n' << "round,cosine,simple_regret,cumulative_regret\n";
-    for (const round_record& r : records)
-      out << r.round << ',' << format_double(r.cosine) << ',' << format_double(r.simple_regret) << ','
-          << format_double(r.cumulative_regret) << '\n';
-    out << "# end " << records.size() << '\n';
-    if (!out.flush()) dpb::detail::fail("dpb::sim::save_cell", "writing ", tmp.string(), " failed");
-  }
-  std::filesystem::rename(tmp, file);
+  dpb::io::write_sweep_cell(directory, c, records);
 }
 
 /// The records of a stored cell, or nullopt when there is none, it was written for another
-/// fingerprint, or it is damaged; in the last two cases `why` (when given) receives the reason, so
-/// the caller can say that the cell is computed again — a stale or damaged cell is never used.
+/// fingerprint, or it is damaged; in the last two cases `why` (when given) receives the reason
+/// (dpb::io::read_sweep_cell).
 inline std::optional<std::vector<round_record>> load_cell(const std::filesystem::path& directory, const cell& c,
                                                           std::string* why = nullptr) {
-  detail::check_cell(c);
-  const std::filesystem::path file = cell_file(directory, c);
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return std::nullopt;
-  auto reject = [&](std::string_view reason) -> std::optional<std::vector<round_record>> {
-    if (why != nullptr) *why = std::string(reason);
-    return std::nullopt;
-  };
-  std::string line;
-  if (!std::getline(in, line) || line != detail::cell_magic) return reject("not a cell file of this version");
-  if (!std::getline(in, line) || line != "# " + c.fingerprint) return reject("written with other settings or code");
-  if (!std::getline(in, line) || line != "round,cosine,simple_regret,cumulative_regret") return reject("bad header");
-  std::vector<round_record> records;
-  while (std::getline(in, line)) {
-    if (line.starts_with("# end ")) {
-      if (line != "# end " + std::to_string(records.size())) return reject("row count does not match");
-      if (std::getline(in, line)) return reject("text after the end line");
-      return records;
-    }
-    std::array<std::string_view, 4> f;
-    std::string_view rest = line;
-    for (std::size_t k = 0; k < 4; ++k) {
-      const std::size_t comma = k < 3 ? rest.find(',') : rest.size();
-      if (comma == std::string_view::npos) return reject("a row has fewer than 4 fields");
-      f[k] = rest.substr(0, comma);
-      rest = k < 3 ? rest.substr(comma + 1) : std::string_view{};
-    }
-    round_record r;
-    const auto [end, ec] = std::from_chars(f[0].data(), f[0].data() + f[0].size(), r.round);
-    const auto cs = parse_double(f[1]), sr = parse_double(f[2]), cr = parse_double(f[3]);
-    if (ec != std::errc{} || end != f[0].data() + f[0].size() || !cs || !sr || !cr || f[3].find(',') != f[3].npos)
-      return reject("a row does not parse");
-    r.cosine = *cs;
-    r.simple_regret = *sr;
-    r.cumulative_regret = *cr;
-    if (r.round != records.size() + 1) return reject("rounds are not 1, 2, ...");
-    records.push_back(r);
-  }
-  return reject("truncated (no end line)");
+  return dpb::io::read_sweep_cell<round_record>(directory, c, why);
 }
 
 /// The stored results of `cells` in the order given, as `run_result`s (algorithm, seed, records),
@@ -182,7 +106,7 @@ sweep_report run_sweep(std::span<const cell> cells, RunCell&& run_cell, const sw
   std::map<std::string, std::size_t> rejected;  // reason → count of stored cells not used
   std::string first_rejected;
   for (std::size_t i = 0; i < cells.size(); ++i) {
-    detail::check_cell(cells[i]);
+    dpb::io::check_sweep_cell(cells[i]);
     if (i % options.shards != options.shard) {
       ++report.other_shard;
       continue;
