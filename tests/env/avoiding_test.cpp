@@ -1,6 +1,6 @@
 // Tests of env/avoiding.hpp, its scene, its three distance backends and its RRT* planner.
 
-#include <dpb/detail/avoiding_planner.hpp>
+#include <dpb/env/detail/avoiding_planner.hpp>
 #include <dpb/env/avoiding.hpp>
 #include <dpb/env/avoiding_scene.hpp>
 #include <dpb/env/brute_force_distance.hpp>

@@ -10,8 +10,8 @@
 /// library.
 
 #include <dpb/core/error.hpp>
-#include <dpb/detail/avoiding_planner.hpp>
 #include <dpb/env/avoiding_scene.hpp>
+#include <dpb/env/detail/avoiding_planner.hpp>
 #include <dpb/env/distance_backend.hpp>
 #include <dpb/env/embree_distance.hpp>
 

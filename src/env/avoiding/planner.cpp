@@ -1,6 +1,6 @@
 // The OMPL translation unit of dpb::avoiding: RRT* in the end-effector's 3-D workspace.
 
-#include <dpb/detail/avoiding_planner.hpp>
+#include <dpb/env/detail/avoiding_planner.hpp>
 
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/ProblemDefinition.h>
