@@ -579,6 +579,17 @@ TEST_CASE("pool cache: a refusal of the file system is a filesystem_error with t
     CHECK(e.code() == std::errc::filename_too_long);
   }
   CHECK(bytes_of(blocker) == std::vector<unsigned char>{'x'});
+  // A directory where the cache file should be: it exists but cannot be read as a file.
+  const fs::path directory = dir.path / "a directory";
+  fs::create_directories(directory);
+  try {
+    dpb::env::trajectory_features(env, 2, 5, directory, 1, false);
+    FAIL("no exception");
+  } catch (const fs::filesystem_error& e) {
+    INFO(e.what());
+    CHECK(e.path1() == directory);
+    CHECK(e.code() == std::errc::is_a_directory);
+  }
 }
 
 TEST_CASE("trajectory_cache_name: the hash is the high half of FNV-1a-64 of the parameters", "[env][store]") {

@@ -35,8 +35,8 @@ namespace dpb::env {
 /// generator whose state starts at the first output of splitmix64 seeded with `set_seed`, i.e.
 ///   h = mix(set_seed + g),  item_seed(set_seed, i) = mix(h + (i + 1)·g)   (mod 2⁶⁴),
 /// with g = `dpb::detail::splitmix64_increment` and mix = `dpb::detail::splitmix64_mix`. Item
-/// seeds of one set are distinct (mix is a bijection); hashing the set seed first keeps sets with nearby seeds unrelated.
-/// Requires: i ≥ 0.
+/// seeds of one set are distinct (mix is a bijection); hashing the set seed first keeps sets
+/// with nearby seeds unrelated. Requires: i ≥ 0.
 inline std::uint64_t item_seed(std::uint64_t set_seed, Eigen::Index i) {
   if (i < 0) dpb::detail::fail("dpb::env::item_seed", "i = ", i, " must be >= 0");
   using dpb::detail::splitmix64_increment, dpb::detail::splitmix64_mix;
@@ -46,9 +46,9 @@ inline std::uint64_t item_seed(std::uint64_t set_seed, Eigen::Index i) {
 
 /// A double drawn uniformly from [lo, hi) (hi reachable only through rounding) using one 64-bit
 /// word w of `g`: lo + (hi − lo)·u with u = ⌊w / 2¹¹⌋·2⁻⁵³ (`dpb::detail::uniform01`). Unlike
-/// std::uniform_real_distribution, whose algorithm each standard library chooses, this gives the same number everywhere, so a seed
-/// reproduces a trajectory set across compilers. Requires: g produces full 64-bit words
-/// (e.g. std::mt19937_64); lo < hi, both finite.
+/// std::uniform_real_distribution, whose algorithm each standard library chooses, this gives the
+/// same number everywhere, so a seed reproduces a trajectory set across compilers.
+/// Requires: g produces full 64-bit words (e.g. std::mt19937_64); lo < hi, both finite.
 template <std::uniform_random_bit_generator G>
 double uniform_real(G& g, double lo, double hi) {
   static_assert(G::min() == 0 && G::max() == std::numeric_limits<std::uint64_t>::max(),

@@ -6,10 +6,11 @@
 /// the path and the operating system's error code; dpb::format_error is kept for content that is
 /// not what the format says.
 
+#include <array>
 #include <cerrno>
+#include <cstddef>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <random>
 #include <string>
 #include <string_view>
@@ -30,7 +31,12 @@ inline std::string read_file(const std::filesystem::path& file, std::string_view
   errno = 0;
   std::ifstream in(file, std::ios::binary);
   if (!in) throw std::filesystem::filesystem_error(std::string(who) + ": cannot open", file, last_error());
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // istream::read, unlike istreambuf_iterator, turns a failing read(2) (a directory, EIO) into
+  // badbit instead of letting the stream buffer's exception out.
+  std::string bytes;
+  std::array<char, 1 << 16> buffer;
+  while (in.read(buffer.data(), static_cast<std::streamsize>(buffer.size())) || in.gcount() > 0)
+    bytes.append(buffer.data(), static_cast<std::size_t>(in.gcount()));
   if (in.bad()) throw std::filesystem::filesystem_error(std::string(who) + ": cannot read", file, last_error());
   return bytes;
 }
