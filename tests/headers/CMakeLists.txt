@@ -9,7 +9,7 @@
 # - everything else, the Avoiding environment's public headers included, needs only Eigen, Boost
 #   and the standard library: compiled against dpb::dpb. dpb::avoiding keeps OMPL, CGAL and Embree
 #   private to its own sources, and compiling its headers without them checks that they stay so.
-# A header that fails to compile fails the build; the headers.compile_alone.* tests rebuild the
+# A header that fails to compile fails the build; the headers.compile_alone test rebuilds the
 # targets, so `ctest -L headers` reports the same.
 file(GLOB_RECURSE _headers RELATIVE ${PROJECT_SOURCE_DIR}/include CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/include/dpb/*.hpp)
@@ -40,11 +40,9 @@ if(TARGET dpb::tosser AND _mujoco_sources)
   list(APPEND _header_targets dpb_headers_alone_mujoco)
 endif()
 
-foreach(target IN LISTS _header_targets)
-  add_test(NAME headers.compile_alone.${target}
-           COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target ${target})
-  set_tests_properties(headers.compile_alone.${target} PROPERTIES LABELS headers)
-endforeach()
+# One entry for all the targets, so two builds never run in one build tree at once.
+add_test(NAME headers.compile_alone COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target ${_header_targets})
+set_tests_properties(headers.compile_alone PROPERTIES LABELS headers RESOURCE_LOCK dpb_build_tree)
 
 # The #include graph between the folders of include/dpb is the documented tree.
 find_package(Python3 COMPONENTS Interpreter)
