@@ -1,10 +1,10 @@
 # Tests of include/dpb/sim and include/dpb/stats (see tests/CMakeLists.txt for dpb_add_test).
 dpb_add_test(sim_test
-  SOURCES t_test_test.cpp scenario_test.cpp metrics_test.cpp experiment_test.cpp sweep_test.cpp
+  SOURCES t_test_test.cpp scenario_test.cpp metrics_test.cpp experiment_test.cpp sweep_test.cpp results_test.cpp
   LABELS sim)
 
 # The reproduction program end to end on Driver (examples/reproduce.cpp, --quick).
-if(DPB_BUILD_EXAMPLES)
+if(DPB_BUILD_EXAMPLES AND NOT DPB_SANITIZE)
   add_test(NAME sim_reproduce_quick
            COMMAND ${CMAKE_COMMAND} -DREPRODUCE=$<TARGET_FILE:reproduce>
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/reproduce_smoke -P ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_smoke.cmake)

@@ -14,11 +14,11 @@
 #include <dpb/baselines/top_b.hpp>
 #include <dpb/core/concepts.hpp>
 #include <dpb/core/error.hpp>
-#include <dpb/core/history.hpp>
+#include <dpb/core/observation_history.hpp>
 #include <dpb/core/no_discount.hpp>
 #include <dpb/core/pair_pool.hpp>
 #include <dpb/core/query.hpp>
-#include <dpb/detail/check_answers.hpp>
+#include <dpb/core/detail/check_answers.hpp>
 
 #include <Eigen/Core>
 
@@ -28,6 +28,7 @@
 #include <limits>
 #include <random>
 #include <span>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -49,7 +50,13 @@ namespace dpb {
 /// `Sampler` (`posterior_sampler`), `Likelihood` (`preference_likelihood`), `Pool`
 /// (`query_pool`; Max Regret needs a `trajectory_pool`), `Discount` (`discount_scheme`). Every
 /// random draw comes from one generator seeded by the constructor's `seed`.
-/// Satisfies `preference_learner`.
+/// Satisfies `preference_learner`; `dpb::save` and `dpb::load` (dpb/io/learner_state.hpp) keep
+/// and restore it, generator and sampler included, bit-exactly.
+///
+///     dpb::greedy_learner greedy(dpb::pair_pool::halves(phi), /*seed=*/7);  // paper_baselines.hpp
+///     std::vector<dpb::query> batch = greedy.ask(10);   // b random candidates before any answer
+///     greedy.tell(batch, answers_of_the_person(batch)); // a fresh posterior sample
+///     Eigen::VectorXd w = greedy.theta_hat();
 template <class Acquisition, batch_rule Batch = top_b, posterior_sampler Sampler = random_walk_metropolis,
           preference_likelihood Likelihood = logistic_likelihood, query_pool Pool = pair_pool,
           discount_scheme Discount = no_discount>
@@ -71,6 +78,7 @@ class bayesian_learner {
         rng_(seed), d_(pool_.dim()), answers_(d_), theta_(Eigen::VectorXd::Zero(d_)) {
     if (d_ < 1 || pool_.size() < 1)
       detail::fail(who, "the pool is ", d_, "x", pool_.size(), " but must not be empty");
+    query_bound_ = detail::query_norm_factor * pool_.candidates().colwise().norm().maxCoeff();
   }
 
   /// The next batch of b queries, in the batch rule's order. Calls `pool().refresh()` first.
@@ -78,9 +86,9 @@ class bayesian_learner {
   /// dpb::invalid_argument unless 1 ≤ b ≤ K.
   std::vector<query> ask(Eigen::Index b) {
     constexpr const char* where = "dpb::bayesian_learner::ask";
-    pool_.refresh();
     const Eigen::Index k = pool_.size();
     if (b < 1 || b > k) detail::fail(where, "b = ", b, " must be in [1, K = ", k, "]");
+    pool_.refresh();
     const Eigen::MatrixXd& x = pool_.candidates();
     if (x.rows() != d_) detail::fail(where, "the pool's candidates have ", x.rows(), " rows but d = ", d_);
 
@@ -128,16 +136,29 @@ class bayesian_learner {
 
   /// Adds the answers (label 1: A preferred, 0: B), one round per query, then draws a new
   /// posterior sample and θ̂. Throws dpb::invalid_argument for a label outside {0, 1}, a count
-  /// mismatch, an empty batch, or a query of the wrong size or with a non-finite entry; on error
-  /// nothing changes.
+  /// mismatch, an empty batch, or a query of the wrong size, with a non-finite entry or with ‖X‖
+  /// above 10³ times the largest ‖X‖ of the pool. Strong guarantee: if anything throws (the
+  /// checks, the sampler), the learner is as it was, its generator included.
   void tell(std::span<const query> queries, std::span<const int> labels) {
-    detail::check_answers("dpb::bayesian_learner::tell", queries, labels, d_);  // the same checks as DPB
-    for (std::size_t i = 0; i < queries.size(); ++i) {
-      ++t_;
-      answers_.push(labels[i] == 1 ? queries[i].x : Eigen::VectorXd(-queries[i].x), 1.0);
-      if (static_cast<std::size_t>(answers_.size()) > discount_.horizon()) answers_.pop_oldest();
+    detail::check_answers("dpb::bayesian_learner::tell", queries, labels, d_, query_bound_);  // as DPB's
+    answers_.reserve(Eigen::Index(queries.size()));
+    const auto answers = answers_.where();
+    const std::size_t t = t_;
+    const std::mt19937_64 rng = rng_;
+    try {
+      for (std::size_t i = 0; i < queries.size(); ++i) {
+        ++t_;
+        answers_.push(labels[i] == 1 ? queries[i].x : Eigen::VectorXd(-queries[i].x), 1.0);
+        if (static_cast<std::size_t>(answers_.size()) > discount_.horizon()) answers_.pop_oldest();
+      }
+      resample();
+    } catch (...) {
+      answers_.restore(answers);
+      t_ = t;
+      rng_ = rng;
+      fill_weights();
+      throw;
     }
-    resample();
   }
 
   /// One answered query.
@@ -167,6 +188,30 @@ class bayesian_learner {
   const Likelihood& likelihood() const noexcept { return likelihood_; }
   const Discount& discount() const noexcept { return discount_; }
 
+  /// The name of this learner's saved state (docs/formats/state.md).
+  static constexpr std::string_view state_kind = "bayesian_learner";
+
+  /// Writes the state to, or reads it from, an archive of dpb/io/state_format.hpp; use
+  /// `dpb::save` and `dpb::load`. The dimension, pool size and the sampler's settings must match
+  /// (dpb::invalid_argument otherwise); the other policies are not stored: load into a learner
+  /// of the same composition. Loading checks every value (dpb::format_error).
+  template <class Archive>
+  void serialize(Archive& ar) {
+    ar.check("d", d_);
+    ar.check("K", pool_.size());
+    ar.value("round", t_);
+    ar.value("generator", rng_);
+    ar.object("answers", answers_);
+    ar.value("samples", posterior_.w);
+    ar.value("log_density", posterior_.log_density);
+    ar.value("theta", theta_);
+    ar.object("sampler", sampler_);
+    ar.object("acquisition", acquisition_);
+    ar.object("batch", batch_);
+    ar.object("pool", pool_);
+    if constexpr (Archive::loading) restored();
+  }
+
  private:
   static constexpr const char* who = "dpb::bayesian_learner";
 
@@ -195,11 +240,16 @@ class bayesian_learner {
     return q;
   }
 
-  void resample() {
+  /// ω_i of every kept answer, oldest first.
+  void fill_weights() {
     const Eigen::Index n = answers_.size();
     weights_.resize(n);
     for (Eigen::Index s = 0; s < n; ++s) weights_(s) = discount_.weight(static_cast<std::size_t>(n - 1 - s));
     unit_weights_ = (weights_ == 1.0).all();
+  }
+
+  void resample() {
+    fill_weights();
     target f{*this};
     Eigen::MatrixXd w = sampler_.sample(f, d_, rng_);
     if (w.rows() != d_ || w.cols() < 1)
@@ -213,6 +263,46 @@ class bayesian_learner {
     posterior_.log_density = std::move(density);
   }
 
+  /// The checks of a loaded state, then the weights recomputed.
+  void restored() {
+    constexpr const char* where = "dpb::bayesian_learner::load";
+    const Eigen::Index n = answers_.size(), m = posterior_.w.cols();
+    if (answers_.dim() != d_) detail::fail_format(where, "the answers have dimension ", answers_.dim(), ", not d = ", d_);
+    if (t_ < std::size_t(n) || std::size_t(n) > discount_.horizon())
+      detail::fail_format(where, "round = ", t_, " and ", n, " answers kept do not fit the discount's horizon");
+    if (n > 0 && !(answers_.labels().array() == 1.0).all())
+      detail::fail_format(where, "an answer has a label other than 1 (the sign is in its query)");
+    if ((t_ == 0) != (m == 0) || (m > 0 && posterior_.w.rows() != d_) || posterior_.log_density.size() != m ||
+        !posterior_.w.allFinite() || (posterior_.log_density.array().isNaN()).any())
+      detail::fail_format(where, "the posterior samples must be d = ", d_, " finite rows with one log density each, "
+                          "and present exactly when round > 0");
+    if (theta_.size() != d_ || !theta_.allFinite() || theta_.norm() > 1.0 + 1e-12)
+      detail::fail_format(where, "theta must hold d = ", d_, " finite entries with norm <= 1");
+    for (Eigen::Index s = 0; s < n; ++s)
+      if (!(answers_.queries().col(s).norm() <= query_bound_))
+        detail::fail_format(where, "answer ", s, " has norm ", answers_.queries().col(s).norm(), ", beyond the ",
+                            query_bound_, " that tell accepts");
+    fill_weights();
+    // The samples lie in the unit ball and their densities and θ̂ are what they give.
+    target f{*this};
+    for (Eigen::Index j = 0; j < m; ++j) {
+      if (!(posterior_.w.col(j).norm() <= 1.0 + 1e-12))
+        detail::fail_format(where, "posterior sample ", j, " lies outside the unit ball");
+      const double density = f(posterior_.w.col(j));
+      if (!(density == posterior_.log_density(j)) && !(std::isnan(density) && std::isnan(posterior_.log_density(j))))
+        detail::fail_format(where, "the log density of posterior sample ", j, " is ", posterior_.log_density(j),
+                            " but the answers give ", density);
+    }
+    if (m > 0) {
+      const Eigen::VectorXd mean = posterior_.w.rowwise().mean();
+      const double norm = mean.norm();
+      if (theta_ != (norm > 0.0 ? Eigen::VectorXd(mean / norm) : Eigen::VectorXd::Zero(d_)))
+        detail::fail_format(where, "theta is not the normalised mean of the posterior samples");
+    } else if (theta_.norm() != 0.0) {
+      detail::fail_format(where, "theta must be 0 before the first answer");
+    }
+  }
+
   Pool pool_;
   Acquisition acquisition_;
   Batch batch_;
@@ -221,6 +311,7 @@ class bayesian_learner {
   Discount discount_;
   std::mt19937_64 rng_;
   Eigen::Index d_;
+  double query_bound_ = 0.0;  // the largest ‖X‖ that tell accepts
   std::size_t t_ = 0;
   observation_history answers_;
   Eigen::ArrayXd weights_;

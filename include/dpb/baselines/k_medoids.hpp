@@ -27,6 +27,11 @@ namespace dpb {
 /// the objective Σ_i min_c D(i, medoid_c), so the result is a local optimum; with `restarts` > 1
 /// the best of several random starts is kept (the published code used one).
 /// Models `batch_rule`.
+///
+///     dpb::bayesian_learner<dpb::volume_removal, dpb::k_medoids, dpb::adaptive_metropolis,
+///                           dpb::clipped_exponential_likelihood>
+///         medoid(dpb::pair_pool::halves(phi), /*seed=*/7, {}, dpb::k_medoids(/*B=*/600, /*restarts=*/5));
+///     std::vector<dpb::query> batch = medoid.ask(10);   // after an answer: 10 medoids of the top 600 by vr
 class k_medoids {
  public:
   /// The published settings: B = 600, one start.
@@ -57,9 +62,8 @@ class k_medoids {
     std::vector<Eigen::Index> out;
     out.reserve(medoids.size());
     for (Eigen::Index m : medoids) out.push_back(top[static_cast<std::size_t>(m)]);
-    std::sort(out.begin(), out.end(), [&](Eigen::Index l, Eigen::Index r) {
-      return score(l) > score(r) || (score(l) == score(r) && l < r);
-    });
+    std::sort(out.begin(), out.end(),
+              [&](Eigen::Index l, Eigen::Index r) { return detail::ranks_before(score(l), l, score(r), r); });
     return out;
   }
 

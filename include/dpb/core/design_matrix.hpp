@@ -4,7 +4,7 @@
 
 #include <dpb/core/concepts.hpp>
 #include <dpb/core/error.hpp>
-#include <dpb/core/history.hpp>
+#include <dpb/core/observation_history.hpp>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -15,19 +15,18 @@
 
 namespace dpb {
 
-namespace detail {
-template <class D>
-concept geometric_weights = discount_scheme<D> && requires(const D& d) {
-  { d.decay() } -> std::convertible_to<double>;
-};
-}  // namespace detail
-
 /// V_t = Σ_{a<t} w(a) X_{t−a} X_{t−a}ᵀ + λI, eq. (4), kept with its Cholesky factor V = LLᵀ.
 ///
 /// For weights decay()^a the update is recursive and keeps the λI term exact:
 /// V ← λI + decay·(V − λI) + XXᵀ, minus decay^horizon · X_old X_oldᵀ when an observation
 /// reaches the horizon (the sliding window's exact removal). For other schemes V is summed
 /// anew from the history.
+///
+///     dpb::observation_history history(4);                                     // d = 4
+///     dpb::design_matrix<dpb::geometric_discount> v(4, /*lambda=*/1.0, dpb::geometric_discount{0.99});
+///     history.push(x, 1.0);                                                    // x: the newest answered X
+///     v.add(x, /*expired=*/nullptr, history);                                  // V ← γV + xxᵀ + (1 − γ)λI
+///     double width = std::sqrt(x.dot(v.cholesky().solve(x)));                 // ‖x‖_{V⁻¹} of eq. (4)
 template <discount_scheme Discount>
 class design_matrix {
  public:
@@ -39,7 +38,7 @@ class design_matrix {
   /// `history` already holds x as its newest entry (used by schemes without decay()).
   void add(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::VectorXd* expired,
            const observation_history& history) {
-    if constexpr (detail::geometric_weights<Discount>) {
+    if constexpr (geometric_discount_scheme<Discount>) {
       const double g = discount_.decay();
       if (g != 1.0) {
         v_ *= g;

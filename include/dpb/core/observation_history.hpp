@@ -2,10 +2,13 @@
 /// \file
 /// `dpb::observation_history`: the answered queries that still carry weight, newest last.
 
+#include <dpb/core/error.hpp>
+
 #include <Eigen/Core>
 
 #include <algorithm>
 #include <cstddef>
+#include <utility>
 
 namespace dpb {
 
@@ -29,7 +32,7 @@ class observation_history {
   double label(Eigen::Index age) const { return r_(end_ - 1 - age); }
 
   void push(const Eigen::Ref<const Eigen::VectorXd>& x, double r) {
-    if (end_ == x_.cols()) make_room();
+    if (end_ == x_.cols()) make_room(1);
     x_.col(end_) = x;
     r_(end_) = r;
     ++end_;
@@ -42,16 +45,55 @@ class observation_history {
 
   void clear() noexcept { begin_ = end_ = 0; }
 
+  /// Where the live block lies in the storage.
+  struct position {
+    Eigen::Index begin, end;
+  };
+  /// Room for m more pushes that move nothing, so that `restore(where())` taken after it undoes
+  /// up to m pushes and any pops (a learner's `tell` that throws rolls back this way).
+  void reserve(Eigen::Index m) {
+    if (end_ + m > x_.cols()) make_room(m);
+  }
+  position where() const noexcept { return {begin_, end_}; }
+  /// Back to `p` (see `reserve`).
+  void restore(position p) noexcept {
+    begin_ = p.begin;
+    end_ = p.end;
+  }
+
+  /// Writes X and R to, or reads them from, an archive of dpb/io/state_format.hpp (used by the
+  /// learners' `serialize`). Reading refuses X of another dimension, a count mismatch or a
+  /// non-finite entry with dpb::format_error; what the labels may be is the learner's to check.
+  template <class Archive>
+  void serialize(Archive& ar) {
+    Eigen::MatrixXd x = queries();
+    Eigen::VectorXd r = labels();
+    ar.value("queries", x);
+    ar.value("labels", r);
+    if constexpr (Archive::loading) {
+      constexpr const char* where = "dpb::observation_history::serialize";
+      if (x.rows() != dim() && x.cols() > 0)
+        throw format_error(detail::message(where, "the queries have ", x.rows(), " rows but d = ", dim()));
+      if (r.size() != x.cols())
+        throw format_error(detail::message(where, r.size(), " labels for ", x.cols(), " queries"));
+      if (!x.allFinite() || !r.allFinite()) throw format_error(detail::message(where, "a non-finite query or label"));
+      observation_history loaded(dim());
+      for (Eigen::Index s = 0; s < x.cols(); ++s) loaded.push(x.col(s), r(s));
+      *this = std::move(loaded);
+    }
+  }
+
  private:
-  void make_room() {
+  /// Room for m more pushes at the end.
+  void make_room(Eigen::Index m) {
     const Eigen::Index n = size();
-    if (begin_ > 0 && n <= x_.cols() / 2) {  // enough free space in front: compact
+    if (begin_ > 0 && n + m <= x_.cols() / 2) {  // enough free space in front: compact
       for (Eigen::Index j = 0; j < n; ++j) {
         x_.col(j) = x_.col(begin_ + j);
         r_(j) = r_(begin_ + j);
       }
     } else {  // grow
-      const Eigen::Index cap = std::max<Eigen::Index>(16, 2 * x_.cols());
+      const Eigen::Index cap = std::max<Eigen::Index>({16, 2 * x_.cols(), n + m});
       Eigen::MatrixXd x(x_.rows(), cap);
       Eigen::VectorXd r(cap);
       x.leftCols(n) = x_.middleCols(begin_, n);
