@@ -22,7 +22,7 @@ namespace reproduce {
 struct environment_data {
   std::string name;
   std::string title;
-  std::string set_name;  // trajectory_cache_name: env, N, seed and a CRC of env.parameters()
+  std::string set_name;  // trajectory_cache_name: env, N, seed and an FNV-1a-64 hash of env.parameters()
   dpb::pair_pool pool;
 };
 

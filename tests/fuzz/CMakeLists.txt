@@ -9,3 +9,5 @@ function(dpb_add_fuzzer name)
 endfunction()
 
 dpb_add_fuzzer(learner_state_fuzz learner_state_fuzz.cpp)
+dpb_add_fuzzer(pool_cache_fuzz pool_cache_fuzz.cpp)
+dpb_add_fuzzer(sweep_cell_fuzz sweep_cell_fuzz.cpp)

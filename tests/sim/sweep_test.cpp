@@ -248,15 +248,17 @@ TEST_CASE("save_cell: the documented line layout, byte for byte", "[sim][sweep]"
   const std::vector<dpb::sim::round_record> records{{1, 0.5, 0.25, 0.125}, {2, -0.0, 1e-300, 0.1}, {3, nan, 2.0, 3.0}};
   dpb::sim::save_cell(dir, c, records);
   // docs/formats/sweep-cells.md: magic, fingerprint, columns, one row per round (shortest
-  // round-trip decimals, NaN as an empty field), the end line with the row count.
+  // round-trip decimals, NaN as an empty field), the end line with the row count and the
+  // FNV-1a-64 of every byte before it.
+  const std::string body =
+      "# dpb sim cell v2\n"
+      "# settings 1\n"
+      "round,cosine,simple_regret,cumulative_regret\n"
+      "1,0.5,0.25,0.125\n"
+      "2,-0,1e-300,0.1\n"
+      "3,,2,3\n";
   CHECK(slurp(dir / "f" / "e" / "cells" / "A-seed3.csv") ==
-        "# dpb sim cell v1\n"
-        "# settings 1\n"
-        "round,cosine,simple_regret,cumulative_regret\n"
-        "1,0.5,0.25,0.125\n"
-        "2,-0,1e-300,0.1\n"
-        "3,,2,3\n"
-        "# end 3\n");
+        body + "# end 3 fnv1a64 " + dpb::detail::hex_u64(dpb::detail::fnv1a64(body)) + "\n");
   const auto back = dpb::sim::load_cell(dir, c);
   REQUIRE(back);
   REQUIRE(back->size() == 3);
@@ -269,7 +271,7 @@ TEST_CASE("save_cell: the documented line layout, byte for byte", "[sim][sweep]"
 
   // A cell file of another format version is not used.
   std::string text = slurp(dpb::sim::cell_file(dir, c));
-  text.replace(text.find("v1"), 2, "v2");
+  text.replace(text.find("v2"), 2, "v3");
   {
     std::ofstream out(dpb::sim::cell_file(dir, c), std::ios::binary | std::ios::trunc);
     out << text;
@@ -313,5 +315,35 @@ TEST_CASE("save_cell: a refusal of the file system is a filesystem_error with th
   CHECK_THROWS_AS(dpb::sim::run_sweep(std::span<const dpb::sim::cell>(cells),
                                       [&](const dpb::sim::cell&) { return records; }, o),
                   fs::filesystem_error);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("D10: an emptied row or a changed digit in a stored cell is damage, and the cell is computed again",
+          "[sim][sweep][reliability]") {
+  const fs::path dir = scratch("damage");
+  const dpb::sim::cell c{"f", "e", "A", 1, "settings"};
+  const std::vector<dpb::sim::round_record> records{{1, 0.5, 0.25, 0.125}, {2, 0.75, 0.5, 0.375}};
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{{"0.75,0.5,0.375", ",,"},
+                                                                                  {"0.375", "0.875"}}) {
+    dpb::sim::save_cell(dir, c, records);
+    std::string text = slurp(dpb::sim::cell_file(dir, c));
+    text.replace(text.find(from), from.size(), to);
+    {
+      std::ofstream out(dpb::sim::cell_file(dir, c), std::ios::binary | std::ios::trunc);
+      out << text;
+    }
+    std::string why;
+    CHECK_FALSE(dpb::sim::load_cell(dir, c, &why));
+    CHECK(why == "checksum does not match (damaged)");
+    dpb::sim::sweep_options o;
+    o.directory = dir;
+    o.threads = 1;
+    o.progress = false;
+    const std::vector<dpb::sim::cell> cells{c};
+    const auto r = dpb::sim::run_sweep(std::span<const dpb::sim::cell>(cells),
+                                       [&](const dpb::sim::cell&) { return records; }, o);
+    CHECK(r.computed == 1);
+    CHECK(dpb::sim::load_cell(dir, c) == records);
+  }
   fs::remove_all(dir);
 }

@@ -156,6 +156,7 @@ inline trajectory_cache parse_cache(std::string_view bytes, const std::filesyste
   c.features.resize(static_cast<Eigen::Index>(c.key.d), static_cast<Eigen::Index>(c.key.n));
   double* out = c.features.data();
   for (std::uint64_t k = 0; k < c.key.n * c.key.d; ++k) out[k] = std::bit_cast<double>(r.u(8, "features"));
+  if (!c.features.allFinite()) r.corrupt("a feature is not finite");
   return c;
 }
 

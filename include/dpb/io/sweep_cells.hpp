@@ -5,6 +5,7 @@
 /// settings (docs/formats/sweep-cells.md). sim/sweep.hpp runs sweeps over them.
 
 #include <dpb/core/error.hpp>
+#include <dpb/detail/hash.hpp>
 #include <dpb/detail/text.hpp>
 #include <dpb/io/detail/file.hpp>
 
@@ -16,6 +17,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -49,7 +51,7 @@ concept sweep_cell_row = std::default_initializable<R> && requires(R r) {
 };
 
 /// The first line of every cell file; its last word is the format version.
-inline constexpr std::string_view sweep_cell_magic = "# dpb sim cell v1";
+inline constexpr std::string_view sweep_cell_magic = "# dpb sim cell v2";
 
 /// The CSV header line of a cell file.
 inline constexpr std::string_view sweep_cell_columns = "round,cosine,simple_regret,cumulative_regret";
@@ -87,7 +89,8 @@ inline std::optional<double> parse_cell_number(std::string_view s) {
 }  // namespace detail
 
 /// Writes a cell's rows to `sweep_cell_file(directory, c)` atomically (a temporary file beside
-/// it, then renamed), so an interrupted write never leaves a file that looks complete.
+/// it, then renamed), so an interrupted write never leaves a file that looks complete. The last
+/// line, `# end <rows> fnv1a64 <16 hex digits>`, carries the FNV-1a-64 of every byte before it.
 /// Throws dpb::invalid_argument for a cell that fails `check_sweep_cell`, and
 /// std::filesystem::filesystem_error (path and errno inside) when the file system refuses.
 template <sweep_cell_row Row>
@@ -98,24 +101,36 @@ void write_sweep_cell(const std::filesystem::path& directory, const sweep_cell& 
   for (const Row& r : rows)
     out << r.round << ',' << detail::cell_number(r.cosine) << ',' << detail::cell_number(r.simple_regret) << ','
         << detail::cell_number(r.cumulative_regret) << '\n';
-  out << "# end " << rows.size() << '\n';
-  detail::replace_file(sweep_cell_file(directory, c), out.str(), "dpb::io::write_sweep_cell");
+  const std::string body = out.str();
+  detail::replace_file(sweep_cell_file(directory, c),
+                       body + "# end " + std::to_string(rows.size()) + " fnv1a64 " +
+                           dpb::detail::hex_u64(dpb::detail::fnv1a64(body)) + '\n',
+                       "dpb::io::write_sweep_cell");
 }
 
 /// The rows of a stored cell, or nullopt when there is none, it was written for another
 /// fingerprint or format version, or it is damaged; in the last cases `why` (when given) receives
 /// the reason, so the caller can say that the cell is computed again — a stale or damaged cell is
-/// never used. Throws dpb::invalid_argument for a cell that fails `check_sweep_cell`.
+/// never used: its checksum must hold (an emptied field or a changed digit is damage). Throws dpb::invalid_argument for a cell that fails `check_sweep_cell`.
 template <sweep_cell_row Row>
 std::optional<std::vector<Row>> read_sweep_cell(const std::filesystem::path& directory, const sweep_cell& c,
                                                 std::string* why = nullptr) {
   check_sweep_cell(c);
-  std::ifstream in(sweep_cell_file(directory, c), std::ios::binary);
-  if (!in) return std::nullopt;
+  std::ifstream file(sweep_cell_file(directory, c), std::ios::binary);
+  if (!file) return std::nullopt;
   auto reject = [&](std::string_view reason) -> std::optional<std::vector<Row>> {
     if (why != nullptr) *why = std::string(reason);
     return std::nullopt;
   };
+  const std::string all{std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+  const auto tail = all.size() >= 2 ? all.rfind("\n# end ", all.size() - 2) : std::string::npos;
+  if (tail == std::string::npos || all.back() != '\n') return reject("truncated (no end line)");
+  const std::string_view body = std::string_view(all).substr(0, tail + 1);
+  const std::string_view end_line = std::string_view(all).substr(tail + 1, all.size() - tail - 2);
+  const auto sum_at = end_line.rfind(" fnv1a64 ");
+  if (sum_at == std::string_view::npos || end_line.substr(sum_at + 9) != dpb::detail::hex_u64(dpb::detail::fnv1a64(body)))
+    return reject(all.starts_with(sweep_cell_magic) ? "checksum does not match (damaged)" : "not a cell file of this version");
+  std::istringstream in{std::string(body) + std::string(end_line.substr(0, sum_at)) + "\n"};
   std::string line;
   if (!std::getline(in, line) || line != sweep_cell_magic) return reject("not a cell file of this version");
   if (!std::getline(in, line) || line != "# " + c.fingerprint) return reject("written with other settings or code");

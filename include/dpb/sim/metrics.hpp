@@ -17,7 +17,7 @@ namespace dpb::sim {
 /// nothing yet, e.g. DPB's θ̂_0 = 0, is not aligned with anything). Requires equal sizes.
 inline double cosine_similarity(const Eigen::VectorXd& theta_hat, const Eigen::VectorXd& theta_star) {
   if (theta_hat.size() != theta_star.size())
-    detail::fail("dpb::sim::cosine_similarity", "theta_hat has size ", theta_hat.size(), " but theta_star has ",
+    dpb::detail::fail("dpb::sim::cosine_similarity", "theta_hat has size ", theta_hat.size(), " but theta_star has ",
                  theta_star.size());
   const double n = theta_hat.norm() * theta_star.norm();
   return n > 0.0 ? theta_hat.dot(theta_star) / n : 0.0;
@@ -27,7 +27,7 @@ inline double cosine_similarity(const Eigen::VectorXd& theta_hat, const Eigen::V
 /// wins a tie (so θ = 0 picks trajectory 0). Requires N ≥ 1 and size(θ) = d.
 inline Eigen::Index best_trajectory(const Eigen::MatrixXd& features, const Eigen::VectorXd& theta) {
   if (features.cols() == 0 || features.rows() != theta.size())
-    detail::fail("dpb::sim::best_trajectory", "features is ", features.rows(), "x", features.cols(),
+    dpb::detail::fail("dpb::sim::best_trajectory", "features is ", features.rows(), "x", features.cols(),
                  " but needs >= 1 column and ", theta.size(), " rows (the size of theta)");
   const Eigen::VectorXd value = features.transpose() * theta;
   Eigen::Index best = 0;
@@ -41,7 +41,7 @@ inline Eigen::Index best_trajectory(const Eigen::MatrixXd& features, const Eigen
 inline double simple_regret(const Eigen::MatrixXd& features, const Eigen::VectorXd& theta_hat,
                             const Eigen::VectorXd& theta_star) {
   if (theta_hat.size() != theta_star.size())
-    detail::fail("dpb::sim::simple_regret", "theta_hat has size ", theta_hat.size(), " but theta_star has ",
+    dpb::detail::fail("dpb::sim::simple_regret", "theta_hat has size ", theta_hat.size(), " but theta_star has ",
                  theta_star.size());
   const Eigen::Index star = best_trajectory(features, theta_star);
   const Eigen::Index hat = best_trajectory(features, theta_hat);
@@ -51,7 +51,7 @@ inline double simple_regret(const Eigen::MatrixXd& features, const Eigen::Vector
 /// max_{X ∈ 𝒳} |Xᵀθ*| over the candidate set (d×K): the value of the best query X*_t of eq. (6).
 inline double best_query_value(const Eigen::MatrixXd& candidates, const Eigen::VectorXd& theta_star) {
   if (candidates.cols() == 0 || candidates.rows() != theta_star.size())
-    detail::fail("dpb::sim::best_query_value", "candidates is ", candidates.rows(), "x", candidates.cols(),
+    dpb::detail::fail("dpb::sim::best_query_value", "candidates is ", candidates.rows(), "x", candidates.cols(),
                  " but needs >= 1 column and ", theta_star.size(), " rows (the size of theta_star)");
   return (candidates.transpose() * theta_star).cwiseAbs().maxCoeff();
 }
@@ -63,7 +63,7 @@ inline double best_query_value(const Eigen::MatrixXd& candidates, const Eigen::V
 template <link_function Link = logistic_link>
 double query_regret(double best, const Eigen::VectorXd& x, const Eigen::VectorXd& theta_star, const Link& link = {}) {
   if (x.size() != theta_star.size())
-    detail::fail("dpb::sim::query_regret", "x has size ", x.size(), " but theta_star has ", theta_star.size());
+    dpb::detail::fail("dpb::sim::query_regret", "x has size ", x.size(), " but theta_star has ", theta_star.size());
   return link.mean(best) - link.mean(std::abs(x.dot(theta_star)));
 }
 

@@ -14,7 +14,7 @@ struct noiseless_user {
   /// Requires x and theta of equal size.
   int answer(const Eigen::VectorXd& x, const Eigen::VectorXd& theta) const {
     if (x.size() != theta.size())
-      detail::fail("dpb::sim::noiseless_user::answer", "x has size ", x.size(), " but theta has ", theta.size());
+      dpb::detail::fail("dpb::sim::noiseless_user::answer", "x has size ", x.size(), " but theta has ", theta.size());
     return x.dot(theta) > 0.0 ? 1 : 0;
   }
 };

@@ -6,6 +6,7 @@
 
 #include <dpb/core/error.hpp>
 #include <dpb/detail/text.hpp>
+#include <dpb/io/detail/file.hpp>
 #include <dpb/sim/experiment.hpp>
 #include <dpb/stats/bonferroni.hpp>
 #include <dpb/stats/descriptive.hpp>
@@ -20,6 +21,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -69,16 +71,16 @@ struct run_result {
   std::vector<round_record> records;
 };
 
-/// Writes rounds.csv: the header, then every record of every run in the order given.
+/// Writes rounds.csv: the header, then every record of every run in the order given; atomically,
+/// and std::filesystem::filesystem_error (path and errno inside) when the file system refuses.
 inline void write_rounds_csv(const std::filesystem::path& file, const std::vector<run_result>& runs) {
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  if (!out) dpb::detail::fail("dpb::sim::write_rounds_csv", "cannot open ", file.string(), " for writing");
+  std::ostringstream out;
   out << rounds_csv_header << '\n';
   for (const run_result& run : runs)
     for (const round_record& r : run.records)
       out << run.algorithm << ',' << run.seed << ',' << r.round << ',' << format_double(r.cosine) << ','
           << format_double(r.simple_regret) << ',' << format_double(r.cumulative_regret) << '\n';
-  if (!out.flush()) dpb::detail::fail("dpb::sim::write_rounds_csv", "writing ", file.string(), " failed");
+  dpb::io::detail::replace_file(file, out.str(), "dpb::sim::write_rounds_csv");
 }
 
 /// One row of summary.csv: the last-round `metric` of `algorithm` over its seeds, and the
@@ -200,16 +202,16 @@ inline std::vector<curve> curves(const std::vector<run_result>& runs, const std:
   return out;
 }
 
-/// Writes summary.csv: the header, then the rows in order.
+/// Writes summary.csv: the header, then the rows in order; atomically, and
+/// std::filesystem::filesystem_error when the file system refuses.
 inline void write_summary_csv(const std::filesystem::path& file, const std::vector<summary_row>& rows) {
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  if (!out) dpb::detail::fail("dpb::sim::write_summary_csv", "cannot open ", file.string(), " for writing");
+  std::ostringstream out;
   out << summary_csv_header << '\n';
   for (const summary_row& r : rows)
     out << r.algorithm << ',' << r.metric << ',' << format_double(r.mean) << ',' << format_double(r.std_dev) << ','
         << format_double(r.p_welch) << ',' << format_double(r.p_paired) << ',' << format_double(r.p_bonferroni)
         << '\n';
-  if (!out.flush()) dpb::detail::fail("dpb::sim::write_summary_csv", "writing ", file.string(), " failed");
+  dpb::io::detail::replace_file(file, out.str(), "dpb::sim::write_summary_csv");
 }
 
 }  // namespace dpb::sim

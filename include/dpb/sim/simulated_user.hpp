@@ -24,7 +24,7 @@ class simulated_user {
   /// Requires x and theta of equal size.
   int answer(const Eigen::VectorXd& x, const Eigen::VectorXd& theta) {
     if (x.size() != theta.size())
-      detail::fail("dpb::sim::simulated_user::answer", "x has size ", x.size(), " but theta has ", theta.size());
+      dpb::detail::fail("dpb::sim::simulated_user::answer", "x has size ", x.size(), " but theta has ", theta.size());
     return uniform01(rng_) < link_.mean(x.dot(theta)) ? 1 : 0;
   }
 
