@@ -538,16 +538,30 @@ TEST_CASE("pool cache: the features read back are the generated ones, bit for bi
   CHECK(bytes(written) == bytes(generated));
   CHECK(bytes(read) == bytes(generated));
 
-  // Any bit pattern survives the format, -0, subnormals, infinities and NaN payloads included.
+  // Every finite bit pattern survives the format, -0 and subnormals included.
   Eigen::MatrixXd odd(2, 4);
   odd << -0.0, std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::max(),
-      -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::lowest(), 1.0 / 3.0,
+      -std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::lowest(), 1.0 / 3.0,
       std::numeric_limits<double>::epsilon(), 0.0;
-  const std::uint64_t payload = 0x7ff8dead0000beefULL;
-  std::memcpy(odd.data() + 7, &payload, 8);
   const fs::path odd_file = dir.path / "odd.bin";
   dpb::env::write_trajectory_cache(odd_file, {"odd", "", 0, 4, 2}, odd);
   CHECK(bytes(dpb::env::read_trajectory_cache(odd_file).features) == bytes(odd));
+  // A feature that is not finite is never written, and refused when read under a valid checksum.
+  Eigen::MatrixXd bad = odd;
+  const std::uint64_t payload = 0x7ff8dead0000beefULL;  // a NaN
+  std::memcpy(bad.data() + 7, &payload, 8);
+  CHECK_THROWS_AS(dpb::env::write_trajectory_cache(dir.path / "nan.bin", {"odd", "", 0, 4, 2}, bad),
+                  dpb::invalid_argument);
+  {
+    const std::vector<unsigned char> raw = bytes_of(odd_file);
+    std::string file_bytes(raw.begin(), raw.end());
+    std::memcpy(file_bytes.data() + file_bytes.size() - 16, &payload, 8);  // the last feature
+    file_bytes.resize(file_bytes.size() - 8);
+    dpb::io::detail::put_le(file_bytes, dpb::detail::fnv1a64(file_bytes), 8);
+    write_bytes(dir.path / "nan.bin", std::vector<unsigned char>(file_bytes.begin(), file_bytes.end()));
+  }
+  CHECK_THROWS_WITH(dpb::env::read_trajectory_cache(dir.path / "nan.bin"), Contains("not finite"));
+  fs::remove(dir.path / "nan.bin");
   // The write left no temporary beside the files.
   CHECK(std::distance(fs::directory_iterator(dir.path), fs::directory_iterator()) == 2);
 }

@@ -175,6 +175,7 @@ inline void write_trajectory_cache(const std::filesystem::path& file, const traj
   if (key.env.size() > detail::max_cache_text || key.parameters.size() > detail::max_cache_text)
     dpb::detail::fail(who, "key.env or key.parameters is longer than ", detail::max_cache_text, " bytes");
   if (file.empty()) dpb::detail::fail(who, "file is empty");
+  dpb::detail::require_finite(who, "features", features);
 
   std::string bytes;
   bytes.reserve(64 + key.env.size() + key.parameters.size() + 8 * static_cast<std::size_t>(features.size()));
