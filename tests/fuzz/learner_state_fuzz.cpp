@@ -17,12 +17,7 @@
 
 namespace {
 
-template <class Learner>
-std::string saved(const Learner& learner) {
-  std::ostringstream out;
-  dpb::save(learner, out);
-  return out.str();
-}
+using dpb_test::saved;
 
 template <class Learner>
 void try_load(Learner& learner, const std::string& bytes) {
@@ -50,7 +45,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const auto information = dpb_test::make<dpb::information_learner>(phi, 0);
   const std::string raw(reinterpret_cast<const char*>(data), size);
   const std::string body = raw.substr(0, std::min(raw.size(), raw.rfind("checksum ")));
-  const std::string signed_body = body + "checksum " + dpb::detail::hex_u64(dpb::detail::fnv1a64(body)) + "\nend\n";
+  const std::string signed_body = dpb_test::signed_state(body);
   for (const std::string* bytes : {&raw, &signed_body}) {
     auto b = bandit;
     try_load(b, *bytes);

@@ -19,32 +19,11 @@ namespace {
 
 using dpb_test::answers;
 using dpb_test::make;
-
-template <class Learner>
-std::string saved(const Learner& learner) {
-  std::ostringstream out;
-  dpb::save(learner, out);
-  return out.str();
-}
-
-template <class Learner>
-void load_text(Learner& learner, const std::string& text) {
-  std::istringstream in(text);
-  dpb::load(learner, in);
-}
-
-std::string resigned(const std::string& body) {
-  return body + "checksum " + dpb::detail::hex_u64(dpb::detail::fnv1a64(body)) + "\nend\n";
-}
-
-std::string body_of(const std::string& text) { return text.substr(0, text.rfind("checksum ")); }
-
-std::string with_field(const std::string& text, const std::string& key, const std::string& value) {
-  const auto at = text.find("\n" + key + " ");
-  REQUIRE(at != std::string::npos);
-  const auto begin = at + key.size() + 2, end = text.find('\n', begin);
-  return resigned(body_of(text.substr(0, begin) + value + text.substr(end)));
-}
+using dpb_test::body_of;
+using dpb_test::load_text;
+using dpb_test::saved;
+using dpb_test::signed_state;
+using dpb_test::with_field;
 
 long peak_kib() {
   rusage usage{};
@@ -118,7 +97,7 @@ TEST_CASE("D2/D3: values a learner cannot hold are refused and the learner is un
     std::string s = state;
     const auto at = s.find(' ', s.find(' ', s.find("\nanswers.labels ") + 1) + 1) + 1;
     s.replace(at, s.find_first_of(" \n", at) - at, label);
-    CHECK_THROWS_AS(load_text(target, resigned(body_of(s))), dpb::format_error);
+    CHECK_THROWS_AS(load_text(target, signed_state(body_of(s))), dpb::format_error);
     CHECK(saved(target) == before);
   }
   CHECK(target.round() == 10);
@@ -244,7 +223,7 @@ TEST_CASE("D11: variations of the checksum, end and version lines are refused", 
   CHECK_THROWS_AS(load_text(target, body + "checksum " + sum + "\n\nend\n"), dpb::format_error);
   CHECK_THROWS_AS(load_text(target, body + "checksum " + sum + "\nxyz\nend\n"), dpb::format_error);
   const std::string tail = body.substr(std::string("dpb-state 3").size());
-  CHECK_THROWS_WITH(load_text(target, resigned("dpb-state 03" + tail)), Catch::Contains("version 03"));
-  CHECK_THROWS_WITH(load_text(target, resigned("dpb-state 3.0" + tail)), Catch::Contains("version 3.0"));
+  CHECK_THROWS_WITH(load_text(target, signed_state("dpb-state 03" + tail)), Catch::Contains("version 03"));
+  CHECK_THROWS_WITH(load_text(target, signed_state("dpb-state 3.0" + tail)), Catch::Contains("version 3.0"));
   CHECK_NOTHROW(load_text(target, state));
 }

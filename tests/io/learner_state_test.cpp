@@ -12,6 +12,10 @@ namespace {
 
 using dpb_test::answers;
 using dpb_test::make;
+using dpb_test::load_text;
+using dpb_test::resigned;
+using dpb_test::saved;
+using dpb_test::with_field;
 
 template <class Learner>
 Learner run(std::uint64_t seed, int batches) {
@@ -21,33 +25,6 @@ Learner run(std::uint64_t seed, int batches) {
     learner.tell(batch, answers(batch));
   }
   return learner;
-}
-
-template <class Learner>
-std::string saved(const Learner& learner) {
-  std::ostringstream out;
-  dpb::save(learner, out);
-  return out.str();
-}
-
-template <class Learner>
-void load_text(Learner& learner, const std::string& text) {
-  std::istringstream in(text);
-  dpb::load(learner, in);
-}
-
-/// `text` with its checksum line recomputed, so a change in the body is read, not refused.
-std::string resigned(const std::string& text) {
-  const std::string body = text.substr(0, text.rfind("checksum "));
-  return body + "checksum " + dpb::detail::hex_u64(dpb::detail::fnv1a64(body)) + "\nend\n";
-}
-
-/// `text` with the value of field `key` (the whole rest of its line) replaced, re-signed.
-std::string with_field(const std::string& text, const std::string& key, const std::string& value) {
-  const auto at = text.find("\n" + key + " ");
-  REQUIRE(at != std::string::npos);
-  const auto begin = at + key.size() + 2, end = text.find('\n', begin);
-  return resigned(text.substr(0, begin) + value + text.substr(end));
 }
 
 }  // namespace

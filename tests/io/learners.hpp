@@ -9,6 +9,8 @@
 
 #include <cstdint>
 #include <random>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -48,6 +50,40 @@ template <class Learner>
 Learner make(const Eigen::MatrixXd& phi, std::uint64_t seed) {
   using sampler = typename Learner::sampler_type;
   return Learner(dpb::pair_pool::halves(phi), seed, {}, {}, sampler(short_chain()));
+}
+
+/// The saved state of `learner` as text.
+template <class Learner>
+std::string saved(const Learner& learner) {
+  std::ostringstream out;
+  dpb::save(learner, out);
+  return out.str();
+}
+
+/// Loads the state `text` into `learner`.
+template <class Learner>
+void load_text(Learner& learner, const std::string& text) {
+  std::istringstream in(text);
+  dpb::load(learner, in);
+}
+
+/// Everything of a state before its checksum line.
+inline std::string body_of(const std::string& text) { return text.substr(0, text.rfind("checksum ")); }
+
+/// `body` closed with its correct checksum and end lines.
+inline std::string signed_state(const std::string& body) {
+  return body + "checksum " + dpb::detail::hex_u64(dpb::detail::fnv1a64(body)) + "\nend\n";
+}
+
+/// `text` with its checksum line recomputed, so a change in the body is read, not refused.
+inline std::string resigned(const std::string& text) { return signed_state(body_of(text)); }
+
+/// `text` with the value of field `key` (the whole rest of its line) replaced, re-signed.
+inline std::string with_field(const std::string& text, const std::string& key, const std::string& value) {
+  const auto at = text.find("\n" + key + " ");
+  if (at == std::string::npos) throw std::logic_error("with_field: the state has no field " + key);
+  const auto begin = at + key.size() + 2, end = text.find('\n', begin);
+  return resigned(text.substr(0, begin) + value + text.substr(end));
 }
 
 }  // namespace dpb_test

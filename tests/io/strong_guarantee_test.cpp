@@ -15,12 +15,7 @@
 
 namespace {
 
-template <class Learner>
-std::string saved(const Learner& learner) {
-  std::ostringstream out;
-  dpb::save(learner, out);
-  return out.str();
-}
+using dpb_test::saved;
 
 struct tally {
   int accepted = 0, refused = 0;

@@ -7,6 +7,7 @@
 #include <dpb/core/error.hpp>
 #include <dpb/detail/text.hpp>
 #include <dpb/io/detail/file.hpp>
+#include <dpb/io/sweep_cells.hpp>
 #include <dpb/sim/experiment.hpp>
 #include <dpb/stats/bonferroni.hpp>
 #include <dpb/stats/descriptive.hpp>
@@ -49,20 +50,11 @@ inline double metric_value(const round_record& r, std::size_t m) {
 }
 
 /// The shortest decimal that reads back as exactly `x` (dpb::detail::shortest_decimal), so a CSV
-/// round-trips bit for bit; NaN is written as an empty field.
-inline std::string format_double(double x) {
-  if (std::isnan(x)) return {};
-  return dpb::detail::shortest_decimal(x);
-}
+/// round-trips bit for bit; NaN is written as an empty field. The number format of the cell files.
+inline std::string format_double(double x) { return dpb::io::detail::cell_number(x); }
 
 /// Reads a double written by `format_double` (an empty field is NaN); nullopt if it is not one.
-inline std::optional<double> parse_double(std::string_view s) {
-  if (s.empty()) return std::numeric_limits<double>::quiet_NaN();
-  double x = 0.0;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
-  if (ec != std::errc{} || end != s.data() + s.size()) return std::nullopt;
-  return x;
-}
+inline std::optional<double> parse_double(std::string_view s) { return dpb::io::detail::parse_cell_number(s); }
 
 /// One algorithm's run for one seed.
 struct run_result {
