@@ -15,6 +15,7 @@
 #include <dpb/baselines/mcmc_schedule.hpp>
 #include <dpb/baselines/mutual_information.hpp>
 #include <dpb/baselines/paper_baselines.hpp>
+#include <dpb/baselines/paper_dpb.hpp>
 #include <dpb/baselines/posterior_sampler.hpp>
 #include <dpb/baselines/posterior_samples.hpp>
 #include <dpb/baselines/preference_likelihood.hpp>
