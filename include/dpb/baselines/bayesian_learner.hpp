@@ -26,6 +26,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <random>
 #include <span>
 #include <string_view>
@@ -88,50 +89,16 @@ class bayesian_learner {
     constexpr const char* where = "dpb::bayesian_learner::ask";
     const Eigen::Index k = pool_.size();
     if (b < 1 || b > k) detail::fail(where, "b = ", b, " must be in [1, K = ", k, "]");
-    pool_.refresh();
-    const Eigen::MatrixXd& x = pool_.candidates();
-    if (x.rows() != d_) detail::fail(where, "the pool's candidates have ", x.rows(), " rows but d = ", d_);
-
-    std::vector<query> out;
-    out.reserve(static_cast<std::size_t>(b));
-    if (t_ == 0) {
-      for (Eigen::Index j : detail::random_subset(k, b, rng_)) out.push_back(pool_query(j, 0.0));
-      return out;
+    const std::mt19937_64 rng = rng_;
+    std::optional<Pool> pool;
+    if constexpr (detail::stateful_pool<Pool>) pool = pool_;
+    try {
+      return choose(b);
+    } catch (...) {  // the strong guarantee: the generator (and a pool with state) as they were
+      rng_ = rng;
+      if (pool) pool_ = std::move(*pool);
+      throw;
     }
-
-    const scored_candidates scored = acquisition_.score(pool_, posterior_, b, rng_);
-    const bool own = !scored.from_pool();
-    const Eigen::MatrixXd& cx = own ? scored.x : x;
-    const Eigen::Index c = cx.cols();
-    if (scored.score.size() != c)
-      detail::fail(where, "the acquisition returned ", scored.score.size(), " scores for ", c, " candidates");
-    if (own && (cx.rows() != d_ || static_cast<Eigen::Index>(scored.index.size()) != c ||
-                static_cast<Eigen::Index>(scored.pair.size()) != c))
-      detail::fail(where, "the acquisition's own candidates are ", cx.rows(), "x", c, " with ", scored.index.size(),
-                   " indices and ", scored.pair.size(), " pairs; needs ", d_, " rows and one index and pair each");
-    if (c < b) detail::fail(where, "the acquisition offered ", c, " candidates for a batch of b = ", b);
-
-    const std::vector<Eigen::Index> chosen = batch_.select(cx, scored.score, b, rng_);
-    std::vector<bool> seen(static_cast<std::size_t>(c), false);
-    if (static_cast<Eigen::Index>(chosen.size()) != b)
-      detail::fail(where, "the batch rule returned ", chosen.size(), " indices for b = ", b);
-    for (Eigen::Index j : chosen) {
-      if (j < 0 || j >= c || seen[static_cast<std::size_t>(j)])
-        detail::fail(where, "the batch rule returned index ", j, ", a repeat or outside [0, ", c, ")");
-      seen[static_cast<std::size_t>(j)] = true;
-      const double s = scored.score(j);
-      if (!own) {
-        out.push_back(pool_query(j, s));
-        continue;
-      }
-      query q;
-      q.index = scored.index[static_cast<std::size_t>(j)];
-      q.x = cx.col(j);
-      q.score = q.exploit = s;
-      q.pair = scored.pair[static_cast<std::size_t>(j)];
-      out.push_back(std::move(q));
-    }
-    return out;
   }
 
   /// Adds the answers (label 1: A preferred, 0: B), one round per query, then draws a new
@@ -214,6 +181,56 @@ class bayesian_learner {
 
  private:
   static constexpr const char* who = "dpb::bayesian_learner";
+
+  /// `ask` after its check of b.
+  std::vector<query> choose(Eigen::Index b) {
+    constexpr const char* where = "dpb::bayesian_learner::ask";
+    const Eigen::Index k = pool_.size();
+    pool_.refresh();
+    const Eigen::MatrixXd& x = pool_.candidates();
+    if (x.rows() != d_) detail::fail(where, "the pool's candidates have ", x.rows(), " rows but d = ", d_);
+
+    std::vector<query> out;
+    out.reserve(static_cast<std::size_t>(b));
+    if (t_ == 0) {
+      for (Eigen::Index j : detail::random_subset(k, b, rng_)) out.push_back(pool_query(j, 0.0));
+      return out;
+    }
+
+    const scored_candidates scored = acquisition_.score(pool_, posterior_, b, rng_);
+    const bool own = !scored.from_pool();
+    const Eigen::MatrixXd& cx = own ? scored.x : x;
+    const Eigen::Index c = cx.cols();
+    if (scored.score.size() != c)
+      detail::fail(where, "the acquisition returned ", scored.score.size(), " scores for ", c, " candidates");
+    if (own && (cx.rows() != d_ || static_cast<Eigen::Index>(scored.index.size()) != c ||
+                static_cast<Eigen::Index>(scored.pair.size()) != c))
+      detail::fail(where, "the acquisition's own candidates are ", cx.rows(), "x", c, " with ", scored.index.size(),
+                   " indices and ", scored.pair.size(), " pairs; needs ", d_, " rows and one index and pair each");
+    if (c < b) detail::fail(where, "the acquisition offered ", c, " candidates for a batch of b = ", b);
+
+    const std::vector<Eigen::Index> chosen = batch_.select(cx, scored.score, b, rng_);
+    std::vector<bool> seen(static_cast<std::size_t>(c), false);
+    if (static_cast<Eigen::Index>(chosen.size()) != b)
+      detail::fail(where, "the batch rule returned ", chosen.size(), " indices for b = ", b);
+    for (Eigen::Index j : chosen) {
+      if (j < 0 || j >= c || seen[static_cast<std::size_t>(j)])
+        detail::fail(where, "the batch rule returned index ", j, ", a repeat or outside [0, ", c, ")");
+      seen[static_cast<std::size_t>(j)] = true;
+      const double s = scored.score(j);
+      if (!own) {
+        out.push_back(pool_query(j, s));
+        continue;
+      }
+      query q;
+      q.index = scored.index[static_cast<std::size_t>(j)];
+      q.x = cx.col(j);
+      q.score = q.exploit = s;
+      q.pair = scored.pair[static_cast<std::size_t>(j)];
+      out.push_back(std::move(q));
+    }
+    return out;
+  }
 
   /// The log posterior as the sampler sees it, with its own scratch margins.
   struct target {

@@ -77,5 +77,27 @@ Eigen::Index exact_window(std::string_view who, const Discount& discount, const 
   return n >= std::size_t(every_answer) ? every_answer : Eigen::Index(n);
 }
 
+/// The checks of the constants a bandit derives from its options and pool (`in` at round 0):
+/// D and c_μ finite and > 0, c_μ at most the link's largest slope `top_slope` = μ̇(0), and α_t
+/// finite at the first round and at the discount's horizon. dpb::invalid_argument naming `who`.
+template <confidence_radius Radius, discount_scheme Discount>
+void check_constants(std::string_view who, radius_inputs in, double top_slope, const Radius& radius,
+                     const Discount& discount) {
+  if (!(in.D > 0.0) || !std::isfinite(in.D))
+    fail(who, "D = ", in.D, " must be finite and > 0 (the largest ‖X‖ of the pool when not given)");
+  if (!(in.c_mu > 0.0) || !std::isfinite(in.c_mu))
+    fail(who, "c_mu = ", in.c_mu, " must be finite and > 0 (S·D = ", in.S * in.D, ")");
+  if (in.c_mu > top_slope)
+    fail(who, "c_mu = ", in.c_mu, " must be at most the link's largest slope mu'(0) = ", top_slope,
+         " (c_mu is a lower bound on the slope)");
+  for (const std::size_t t : {std::size_t(1), discount.horizon()}) {
+    in.t = t;
+    in.weight_sum = discount.weight_sum(t);
+    if (const double a = radius.alpha(in); !std::isfinite(a) || a < 0.0)
+      fail(who, "the radius at round ", t, " is ", a, " with lambda = ", in.lambda, ", delta = ", in.delta,
+           ", S = ", in.S, ", D = ", in.D, ", c_mu = ", in.c_mu, ": the options leave the range where alpha_t is finite");
+  }
+}
+
 }  // namespace detail
 }  // namespace dpb

@@ -9,7 +9,9 @@
 
 #include <concepts>
 #include <cstddef>
+#include <istream>
 #include <optional>
+#include <ostream>
 #include <span>
 #include <vector>
 
@@ -96,6 +98,16 @@ concept query_pool = requires(P& p, const P& cp, Eigen::Index j) {
   { cp.pair(j) } -> std::same_as<std::optional<trajectory_pair>>;
   p.refresh();
 };
+
+namespace detail {
+/// A `query_pool` with state of its own (`resampled_pool`: its generator and pairs), which a
+/// learner saves with itself and puts back when a call throws.
+template <class P>
+concept stateful_pool = query_pool<P> && requires(P& p, const P& cp, std::ostream& o, std::istream& i) {
+  cp.save_state(o);
+  p.load_state(i);
+};
+}  // namespace detail
 
 /// Anything that learns θ* from answered queries: DPB and each baseline.
 /// Requires: `ask(b)` the next batch of b queries; `tell(queries, labels)` the answers

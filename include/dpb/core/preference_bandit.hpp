@@ -65,51 +65,25 @@ class preference_bandit {
         estimator_(link_, options_.lambda, options_.S), theta_(Eigen::VectorXd::Zero(d_)) {
     if (d_ < 1 || pool_.size() < 1)
       detail::fail(who, "the pool is ", d_, "x", pool_.size(), " but must not be empty");
-    if (!(D_ > 0.0) || !std::isfinite(D_))
-      detail::fail(who, "D = ", D_, " must be finite and > 0 (the largest ‖X‖ of the pool when not given)");
-    if (!(c_mu_ > 0.0) || !std::isfinite(c_mu_))
-      detail::fail(who, "c_mu = ", c_mu_, " must be finite and > 0 (S·D = ", options_.S * D_, ")");
-    if (const double top = link_.slope(0.0); c_mu_ > top)
-      detail::fail(who, "c_mu = ", c_mu_, " must be at most the link's largest slope mu'(0) = ", top,
-                   " (c_mu is a lower bound on the slope)");
-    for (const std::size_t t : {std::size_t(1), discount_.horizon()}) {  // α_t is finite from the first round on
-      radius_inputs in = radius_in();
-      in.t = t;
-      in.weight_sum = discount_.weight_sum(t);
-      if (const double a = radius_.alpha(in); !std::isfinite(a) || a < 0.0)
-        detail::fail(who, "the radius at round ", t, " is ", a, " with lambda = ", options_.lambda, ", delta = ",
-                     options_.delta, ", S = ", options_.S, ", D = ", D_, ", c_mu = ", c_mu_,
-                     ": the options leave the range where alpha_t is finite");
-    }
+    detail::check_constants(who, radius_in(), link_.slope(0.0), radius_, discount_);
     query_bound_ = detail::query_norm_factor * std::max(D_, std::sqrt(options_.lambda));
   }
 
   /// The top-b queries by eq. (4), best first; ties go to the lower pool index.
-  /// Calls `pool().refresh()` first, so a resampling pool offers fresh candidates.
+  /// Calls `pool().refresh()` first, so a resampling pool offers fresh candidates. Strong
+  /// guarantee: if it throws, a pool with state of its own is as it was.
   std::vector<query> ask(Eigen::Index b) {
     constexpr const char* where = "dpb::preference_bandit::ask";
     const Eigen::Index k = pool_.size();
     if (b < 1 || b > k) detail::fail(where, "b = ", b, " must be in [1, K = ", k, "]");
-    pool_.refresh();
-    const Eigen::MatrixXd& x = pool_.candidates();
-    if (x.rows() != d_) detail::fail(where, "the pool's candidates have ", x.rows(), " rows but d = ", d_);
-    const double a = alpha();
-    if (!std::isfinite(a)) throw numerical_error(detail::message(where, "alpha_t = ", a, " at round ", t_));
-    const auto& top = ranking_.select(where, x, design_.cholesky(), theta_, a, b);
-
-    std::vector<query> out;
-    out.reserve(top.size());
-    for (const auto& [score, exploit, j] : top) {
-      query q;
-      q.index = j;
-      q.x = x.col(j);
-      q.exploit = exploit;
-      q.explore = score - exploit;
-      q.score = score;
-      q.pair = pool_.pair(j);
-      out.push_back(std::move(q));
+    std::optional<Pool> pool;
+    if constexpr (detail::stateful_pool<Pool>) pool = pool_;
+    try {
+      return choose(b);
+    } catch (...) {
+      if (pool) pool_ = std::move(*pool);
+      throw;
     }
-    return out;
   }
 
   /// Adds the answers: label 1 if the person preferred A (X = Φ_A − Φ_B), 0 if B. Each query is
@@ -196,6 +170,32 @@ class preference_bandit {
 
  private:
   static constexpr const char* who = "dpb::preference_bandit";
+
+  /// `ask` after its check of b.
+  std::vector<query> choose(Eigen::Index b) {
+    constexpr const char* where = "dpb::preference_bandit::ask";
+    pool_.refresh();
+    const Eigen::MatrixXd& x = pool_.candidates();
+    if (x.rows() != d_) detail::fail(where, "the pool's candidates have ", x.rows(), " rows but d = ", d_);
+    const double a = alpha();
+    if (!std::isfinite(a)) throw numerical_error(detail::message(where, "alpha_t = ", a, " at round ", t_));
+    const auto& top = ranking_.select(where, x, design_.cholesky(), theta_, a, b);
+
+    std::vector<query> out;
+    out.reserve(top.size());
+    for (const auto& [score, exploit, j] : top) {
+      query q;
+      q.index = j;
+      q.x = x.col(j);
+      q.exploit = exploit;
+      q.explore = score - exploit;
+      q.score = score;
+      q.pair = pool_.pair(j);
+      out.push_back(std::move(q));
+    }
+    return out;
+  }
+
   static constexpr bool geometric = geometric_discount_scheme<Discount>;
 
   static double largest_norm(const Eigen::MatrixXd& x) {
