@@ -61,7 +61,37 @@ struct failing_sampler : dpb::random_walk_metropolis {
   }
 };
 
+/// The top-b rule, except that once armed it draws from the generator and then throws.
+struct failing_batch_rule : dpb::top_b {
+  static inline bool armed = false;
+  std::vector<Eigen::Index> select(const Eigen::MatrixXd& x, const Eigen::VectorXd& score, Eigen::Index b,
+                                   std::mt19937_64& rng) const {
+    if (armed) {
+      (void)rng();
+      throw dpb::numerical_error("failing_batch_rule: armed");
+    }
+    return dpb::top_b::select(x, score, b, rng);
+  }
+};
+
 }  // namespace
+
+TEST_CASE("an ask that fails after drawing leaves the baseline's generator and resampled pool as they were",
+          "[baselines][errors][reliability]") {
+  using learner_type = dpb::bayesian_learner<dpb::random_acquisition, failing_batch_rule, dpb::random_walk_metropolis,
+                                             dpb::logistic_likelihood, dpb::resampled_pool>;
+  learner_type learner(dpb::resampled_pool(dpb_test::features(1), 50, 9), 4, {}, {},
+                       dpb::random_walk_metropolis(dpb_test::short_chain()));
+  const auto first = learner.ask(5);
+  learner.tell(first, answers(first));
+  const std::string before = saved(learner);
+  failing_batch_rule::armed = true;
+  CHECK_THROWS_AS(learner.ask(5), dpb::numerical_error);
+  failing_batch_rule::armed = false;
+  CHECK(saved(learner) == before);
+  learner_type twin = learner;
+  CHECK(learner.ask(5)[0].index == twin.ask(5)[0].index);
+}
 
 TEST_CASE("D1: a state claiming a huge length is refused before anything is allocated", "[io][errors][reliability]") {
   const std::string state = saved(make<dpb::greedy_learner>(dpb_test::features(1), 1));
