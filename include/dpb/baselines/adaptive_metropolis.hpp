@@ -100,9 +100,7 @@ class adaptive_metropolis {
   /// for `dpb::save` / `dpb::load` of the learner that holds it.
   template <class Archive>
   void serialize(Archive& ar) {
-    ar.check("samples", schedule_.samples);
-    ar.check("burn_in", schedule_.burn_in);
-    ar.check("thin", schedule_.thin);
+    schedule_.serialize(ar);
     ar.check("initial_variance", initial_variance_);
     ar.check("delay", delay_);
     ar.check("interval", interval_);

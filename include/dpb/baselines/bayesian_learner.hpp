@@ -257,6 +257,13 @@ class bayesian_learner {
     return q;
   }
 
+  /// θ̂ from posterior samples w (d×M): their mean scaled to unit norm, 0 if the mean is 0.
+  static Eigen::VectorXd normalised_mean(const Eigen::MatrixXd& w) {
+    const Eigen::VectorXd mean = w.rowwise().mean();
+    const double norm = mean.norm();
+    return norm > 0.0 ? Eigen::VectorXd(mean / norm) : Eigen::VectorXd::Zero(w.rows());
+  }
+
   /// ω_i of every kept answer, oldest first.
   void fill_weights() {
     const Eigen::Index n = answers_.size();
@@ -273,9 +280,7 @@ class bayesian_learner {
       detail::fail(who, "the sampler returned a ", w.rows(), "x", w.cols(), " matrix; needs ", d_, " rows and >= 1 column");
     Eigen::VectorXd density(w.cols());
     for (Eigen::Index m = 0; m < w.cols(); ++m) density(m) = f(w.col(m));
-    const Eigen::VectorXd mean = w.rowwise().mean();
-    const double norm = mean.norm();
-    theta_ = norm > 0.0 ? Eigen::VectorXd(mean / norm) : Eigen::VectorXd::Zero(d_);
+    theta_ = normalised_mean(w);
     posterior_.w = std::move(w);
     posterior_.log_density = std::move(density);
   }
@@ -311,9 +316,7 @@ class bayesian_learner {
                             " but the answers give ", density);
     }
     if (m > 0) {
-      const Eigen::VectorXd mean = posterior_.w.rowwise().mean();
-      const double norm = mean.norm();
-      if (theta_ != (norm > 0.0 ? Eigen::VectorXd(mean / norm) : Eigen::VectorXd::Zero(d_)))
+      if (theta_ != normalised_mean(posterior_.w))
         detail::fail_format(where, "theta is not the normalised mean of the posterior samples");
     } else if (theta_.norm() != 0.0) {
       detail::fail_format(where, "theta must be 0 before the first answer");

@@ -24,6 +24,14 @@ struct mcmc_schedule {
   /// The total number of Metropolis steps.
   Eigen::Index steps() const noexcept { return burn_in + samples * thin; }
 
+  /// Checks the three fields against a saved sampler's (for the samplers' `serialize`).
+  template <class Archive>
+  void serialize(Archive& ar) const {
+    ar.check("samples", samples);
+    ar.check("burn_in", burn_in);
+    ar.check("thin", thin);
+  }
+
   /// Throws dpb::invalid_argument naming `who` when a field is out of range.
   void validate(std::string_view who) const {
     if (samples < 1) detail::fail(who, "schedule.samples = ", samples, " must be >= 1");

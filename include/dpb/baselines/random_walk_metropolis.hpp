@@ -58,9 +58,7 @@ class random_walk_metropolis {
   /// for `dpb::save` / `dpb::load` of the learner that holds it.
   template <class Archive>
   void serialize(Archive& ar) {
-    ar.check("samples", schedule_.samples);
-    ar.check("burn_in", schedule_.burn_in);
-    ar.check("thin", schedule_.thin);
+    schedule_.serialize(ar);
     ar.check("step", step_);
     ar.check("normalise", normalise_);
     ar.value("acceptance_rate", acceptance_);

@@ -73,10 +73,10 @@ class observation_history {
     if constexpr (Archive::loading) {
       constexpr const char* where = "dpb::observation_history::serialize";
       if (x.rows() != dim() && x.cols() > 0)
-        throw format_error(detail::message(where, "the queries have ", x.rows(), " rows but d = ", dim()));
+        detail::fail_format(where, "the queries have ", x.rows(), " rows but d = ", dim());
       if (r.size() != x.cols())
-        throw format_error(detail::message(where, r.size(), " labels for ", x.cols(), " queries"));
-      if (!x.allFinite() || !r.allFinite()) throw format_error(detail::message(where, "a non-finite query or label"));
+        detail::fail_format(where, r.size(), " labels for ", x.cols(), " queries");
+      if (!x.allFinite() || !r.allFinite()) detail::fail_format(where, "a non-finite query or label");
       observation_history loaded(dim());
       for (Eigen::Index s = 0; s < x.cols(); ++s) loaded.push(x.col(s), r(s));
       *this = std::move(loaded);
