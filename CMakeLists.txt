@@ -13,6 +13,7 @@ option(DPB_WITH_AVOIDING "Build the Avoiding environment (needs OMPL, CGAL, Embr
 option(DPB_SANITIZE "Build the test suites under AddressSanitizer and UBSan (no examples, benchmarks or property tests)" OFF)
 option(DPB_WERROR "Treat warnings in dpb's own code as errors" OFF)
 option(DPB_NATIVE "Compile tests, examples and benchmarks with -march=native" OFF)
+option(DPB_WITH_STUDY "Build dpb-study, the user-study program (needs SQLite, nlohmann-json, CLI11)" ON)
 option(DPB_FUZZ "Build only the libFuzzer targets of tests/fuzz (needs clang; see scripts/fuzz)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -48,6 +49,10 @@ if(DPB_WITH_TOSSER)
 endif()
 if(DPB_WITH_AVOIDING)
   include(cmake/avoiding.cmake)
+endif()
+
+if(DPB_WITH_STUDY AND NOT DPB_FUZZ)
+  include(cmake/study.cmake)
 endif()
 
 if(DPB_SANITIZE)
