@@ -9,3 +9,6 @@ foreach(learner dpb greedy medoid dpp information max_regret random)
                    -DDIR=${CMAKE_CURRENT_BINARY_DIR}/roundtrip -P ${CMAKE_CURRENT_SOURCE_DIR}/state_roundtrip.cmake)
   set_tests_properties("state_roundtrip:${learner}" PROPERTIES LABELS io)
 endforeach()
+
+# Tests of include/dpb/io/trajectory_features.hpp: a user's trajectory set from CSV and .npy.
+dpb_add_test(trajectory_features_test SOURCES trajectory_features_test.cpp LABELS io)
