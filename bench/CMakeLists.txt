@@ -17,3 +17,9 @@ endif()
 
 # The paper's six baselines: one batch selection each at K = 20,000, M = 100; one posterior update.
 dpb_add_benchmark(bench_baselines SOURCES baselines.cpp)
+
+# dpb-study: the time from an answer to the next query, database write included (K = 20,000).
+if(TARGET dpb_study_tool)
+  add_executable(bench_study_latency study_latency.cpp)
+  target_link_libraries(bench_study_latency PRIVATE dpb_study_tool dpb_warnings)
+endif()

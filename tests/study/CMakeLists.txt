@@ -11,3 +11,22 @@ if(TARGET dpb_study_tool)
     dpb_add_test(study_tool_test SOURCES ${dpb_study_tool_tests} LIBRARIES dpb_study_tool LABELS study)
   endif()
 endif()
+
+# The program end to end (default build only: these run dpb-study as a process).
+#  - study_kill: nothing is lost when dpb-study is killed (SIGKILL) at 25+ random moments;
+#  - study_end_to_end: new → simulate 10 → analyze on Tosser in the §8.2 design, every reported
+#    number recomputed from the exported CSV with scipy (check_analysis.py).
+if(TARGET dpb-study AND NOT DPB_SANITIZE)
+  set(dpb_python /usr/bin/python3)  # Debian's interpreter, the one with NumPy and SciPy
+  add_test(NAME study_kill
+           COMMAND ${dpb_python} ${CMAKE_CURRENT_SOURCE_DIR}/kill_test.py $<TARGET_FILE:dpb-study>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/driver-study.json ${CMAKE_CURRENT_BINARY_DIR}/kill)
+  set_tests_properties(study_kill PROPERTIES LABELS "study;long" TIMEOUT 900)
+  if(TARGET dpb::tosser)
+    add_test(NAME study_end_to_end
+             COMMAND ${dpb_python} ${CMAKE_CURRENT_SOURCE_DIR}/end_to_end.py $<TARGET_FILE:dpb-study>
+                     ${PROJECT_SOURCE_DIR}/examples/study/simulation-8.2.json ${CMAKE_CURRENT_BINARY_DIR}/end_to_end
+                     ${CMAKE_CURRENT_SOURCE_DIR}/check_analysis.py)
+    set_tests_properties(study_end_to_end PROPERTIES LABELS "study;long" TIMEOUT 900)
+  endif()
+endif()
