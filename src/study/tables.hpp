@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace dpb::study_tool {
@@ -83,9 +84,16 @@ struct study_tables {
   std::vector<estimate_row> estimates;      // ordered by participant, condition position, batch
 };
 
+// `text` as one CSV field: as it is, or — when it holds a comma, a double quote, CR or LF — in
+// double quotes with every quote doubled (RFC 4180).
+std::string csv_field(std::string_view text);
+
 // Writes participants.csv, answers.csv, responses.csv, events.csv and estimates.csv into `dir`
 // (created if missing), each with a header line, one row per table row, numbers in the shortest
-// decimal form that reads back exactly, text fields quoted as RFC 4180 says when needed.
+// decimal form that reads back exactly, text fields quoted as RFC 4180 says when needed; and
+// study.csv (one row: study, conditions joined by ';', batches, batch_size) and questionnaire.csv
+// (one row per item: id, text, points, low, high, when), so the export describes its own design.
+// Columns are the fields above in their order; a bool is 1 or 0 (docs/study-analysis.md).
 void write_csv(const study_tables& tables, const std::filesystem::path& dir);
 
 }  // namespace dpb::study_tool
