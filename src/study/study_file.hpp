@@ -24,6 +24,8 @@ struct trajectory_source {
   std::filesystem::path features;            // file: CSV or .npy (absolute once read)
   std::vector<std::filesystem::path> media;  // file: absolute paths, empty or one per trajectory
   std::string pairs = "all";                 // "all" (every unordered pair) or "halves"
+
+  friend bool operator==(const trajectory_source&, const trajectory_source&) = default;
 };
 
 // One condition: a name and a learner kind ("dpb", "greedy", "medoid", "dpp", "information",
@@ -32,6 +34,8 @@ struct condition_spec {
   std::string name;
   std::string learner;
   nlohmann::json settings = nlohmann::json::object();
+
+  friend bool operator==(const condition_spec&, const condition_spec&) = default;
 };
 
 // The defaults of `dpb-study simulate`.
@@ -48,13 +52,24 @@ struct study_definition {
   std::vector<condition_spec> conditions;
   dpb::study::schedule plan;
   simulation_spec simulation;
+  // Where the definition was read from, for messages ("study.json"); set by parse_study_definition.
+  // Not part of the study: to_json does not write it and == ignores it.
+  std::string source;
 };
+
+// Field by field (`source` aside): what the round trip through to_json keeps.
+bool operator==(const simulation_spec& a, const simulation_spec& b);
+bool operator==(const study_definition& a, const study_definition& b);
 
 // An error in a study file, naming the file and the field ("conditions[1].learner").
 class study_file_error : public dpb::invalid_argument {
  public:
   using dpb::invalid_argument::invalid_argument;
 };
+
+// The environments this build of dpb-study can generate trajectories for: "driver", and
+// "tosser" and "avoiding" when built with MuJoCo and with OMPL/Embree.
+std::vector<std::string> available_environments();
 
 // Reads and checks a study file; relative paths are taken from the file's directory. Throws
 // study_file_error naming the file and the field (unknown fields are errors too).
