@@ -461,7 +461,8 @@ recorded study_store::record(std::size_t participant, const ds::record& r) {
                         (kind == "acknowledgement" && std::holds_alternative<ds::acknowledgement>(r));
       if (same) return recorded::duplicate;
       throw ds::refused("dpb-study: participant " + labels_[participant] + ", condition " + std::to_string(c) +
-                        ", item " + std::to_string(item) + " was already recorded as a " + kind +
+                        ", item " + std::to_string(item) + " was already recorded as " +
+                        (kind == "response" ? "a " : "an ") + kind +
                         (kind == "answer" ? " with label " + std::to_string(q.integer(1))
                          : kind == "response" ? " with value " + std::to_string(q.integer(2))
                                               : std::string()) +

@@ -53,7 +53,7 @@ def main():
 
     bad = os.path.join(a.work, "bad-study.json")
     with open(bad, "w") as f:
-        json.dump({"name": "bad", "schedule": {"batches": 0}}, f)
+        json.dump({"name": "bad", "trajectories": {"environment": "driver", "count": 40}, "schedule": {"batches": 0}}, f)
     _, err = run([a.dpb_study, "new", bad, "--db", os.path.join(a.work, "bad.db")], expect=1)
     if "bad-study.json" not in err or "batches" not in err:
         sys.exit(f"end_to_end: the bad study file's message names neither the file nor the field: {err}")

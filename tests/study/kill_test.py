@@ -5,7 +5,8 @@ on the same database, ends with exactly the database of an uninterrupted run.
 usage: kill_test.py DPB_STUDY STUDY_FILE WORK_DIR [--participants N] [--kills K] [--seed S]
 
 Runs the simulation once without interruption (the reference), then again on a fresh database
-while killing the process after a random delay (uniform in [0, T/15], T the reference's run time)
+while killing the process after a random delay (its start-up time S times a uniform number in [0.5, 1],
+plus a uniform delay in [0, (T − S)/15], T the reference's run time)
 until it finishes, at least K times while it was running. Then compares every table row by row
 (the learner states byte for byte), leaving out only the wall-clock times of the records. Every
 process it starts is killed by its pid at the end, whatever the outcome.
@@ -64,7 +65,7 @@ def main():
     ap.add_argument("dpb_study")
     ap.add_argument("study_file")
     ap.add_argument("work")
-    ap.add_argument("--participants", type=int, default=2)
+    ap.add_argument("--participants", type=int, default=4)
     ap.add_argument("--kills", type=int, default=25)
     ap.add_argument("--seed", type=int, default=20261215)
     a = ap.parse_args()
@@ -80,6 +81,11 @@ def main():
     t0 = time.monotonic()
     run(simulate(ref))
     duration = time.monotonic() - t0
+    # The start-up time: a run on the finished database opens it, replays everything, stops.
+    t0 = time.monotonic()
+    run(simulate(ref))
+    startup = time.monotonic() - t0
+    work = max(duration - startup, 0.01)
 
     run([a.dpb_study, "new", a.study_file, "--db", killed])
     rng = random.Random(a.seed)
@@ -90,7 +96,7 @@ def main():
         if restarts > 40 * a.kills:
             sys.exit(f"kill_test: not finished after {restarts} restarts")
         p = start(simulate(killed))
-        delay = rng.uniform(0.0, duration / 15.0)
+        delay = startup * rng.uniform(0.5, 1.0) + rng.uniform(0.0, work / 15.0)
         try:
             p.wait(timeout=delay)
         except subprocess.TimeoutExpired:
@@ -109,7 +115,7 @@ def main():
         if kills >= a.kills:
             break
         # Finished before enough kills: start again on a new database with shorter delays.
-        duration /= 2
+        work /= 2
         os.remove(killed)
         run([a.dpb_study, "new", a.study_file, "--db", killed])
         kills, progress = 0, []
@@ -123,7 +129,7 @@ def main():
                      f"first difference at row {first}: {w[first] if first < len(w) else None} vs "
                      f"{g[first] if first < len(g) else None}")
     distinct = len(set(progress))
-    print(f"kill_test: {kills} kills over {restarts} starts (reference run {duration:.2f} s); killed at "
+    print(f"kill_test: {kills} kills over {restarts} starts (reference run {duration:.2f} s, start-up {startup:.3f} s); killed at "
           f"{distinct} distinct record counts between {min(progress)} and {max(progress)}; "
           + ", ".join(f"{t} {len(v)} rows" for t, v in want.items()) + ": identical")
     if distinct < 5:

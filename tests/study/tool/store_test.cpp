@@ -150,8 +150,8 @@ TEST_CASE("an answer submitted twice is stored once; another answer for it, or o
 
   CHECK(store.record(p, ds::answer{q.condition, q.item, 1, 900.0}) == tool::recorded::duplicate);
   CHECK(dump(db) == after_first);
-  CHECK_THROWS_MATCHES(store.record(p, ds::answer{q.condition, q.item, 0, 812.5}), ds::refused,
-                       Catch::Matchers::Message(Catch::Matchers::Contains("already recorded as a answer with label 1")));
+  CHECK_THROWS_AS(store.record(p, ds::answer{q.condition, q.item, 0, 812.5}), ds::refused);
+  CHECK_THROWS_WITH(store.record(p, ds::answer{q.condition, q.item, 0, 812.5}), Catch::Matchers::Contains("already recorded as an answer with label 1"));
   CHECK_THROWS_AS(store.record(p, ds::answer{q.condition, q.item + 5, 0, 10.0}), ds::refused);
   CHECK_THROWS_AS(store.record(p, ds::answer{1 - q.condition, 1, 0, 10.0}), ds::refused);
   CHECK_THROWS_AS(store.record(p, ds::response{now.condition, now.item, 9}), ds::refused);
@@ -251,8 +251,8 @@ TEST_CASE("open refuses a file that is not a study database, or one of another s
   CHECK_THROWS_AS(tool::study_store(s.dir / "junk.db"), tool::store_error);
   const auto db = make_db(s);
   sql(db, "UPDATE meta SET value = '2' WHERE key = 'schema_version'");
-  CHECK_THROWS_MATCHES(tool::study_store(db), tool::store_error,
-                       Catch::Matchers::Message(Catch::Matchers::Contains("schema version 2")));
+  CHECK_THROWS_AS(tool::study_store(db), tool::store_error);
+  CHECK_THROWS_WITH(tool::study_store(db), Catch::Matchers::Contains("schema version 2"));
 }
 
 TEST_CASE("open refuses a database whose records were tampered with", "[study][store]") {
@@ -265,6 +265,6 @@ TEST_CASE("open refuses a database whose records were tampered with", "[study][s
     for (int k = 0; k < 9; ++k) store.record(p, person.respond(store.next(p)));
   }
   sql(db, "DELETE FROM records WHERE seq = 3");
-  CHECK_THROWS_MATCHES(tool::study_store(db), tool::store_error,
-                       Catch::Matchers::Message(Catch::Matchers::Contains("gap")));
+  CHECK_THROWS_AS(tool::study_store(db), tool::store_error);
+  CHECK_THROWS_WITH(tool::study_store(db), Catch::Matchers::Contains("gap"));
 }
