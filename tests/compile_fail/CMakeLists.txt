@@ -1,7 +1,9 @@
-# A wrong policy must fail to compile with the concept's name in the message.
+# A wrong policy, or a study learner that is none, must fail to compile with the concept's name
+# in the message.
 get_target_property(_eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 foreach(case_and_concept "1;link_function" "2;discount_scheme" "3;confidence_radius" "4;query_pool"
-                         "5;confidence_radius" "0;")
+                         "5;confidence_radius"
+                         "6;study_learner" "7;savable_learner" "0;")
   list(GET case_and_concept 0 case)
   list(LENGTH case_and_concept n)
   set(concept "")
