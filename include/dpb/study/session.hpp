@@ -306,7 +306,8 @@ class session {
                         fresh.dim(), " for features of d = ", study_->dim());
     auto batch = ask(fresh, c, 0);
     learner_.emplace(std::move(fresh));
-    set_batch(std::move(batch));
+    told_.clear();
+    set_batch(std::move(batch), 0);
     first_batch_ = asked_batch{c, 0, shown_};
   }
 
@@ -337,7 +338,8 @@ class session {
     return {std::move(shown), std::move(place)};
   }
 
-  void set_batch(std::pair<std::vector<query>, std::vector<std::size_t>> batch) {
+  void set_batch(std::pair<std::vector<query>, std::vector<std::size_t>> batch, Eigen::Index index) {
+    shown_batch_ = index;
     shown_ = std::move(batch.first);
     asked_place_ = std::move(batch.second);
     labels_.assign(shown_.size(), -1);
@@ -361,7 +363,9 @@ class session {
     effects fx;
     fx.told = told_batch{now.condition, now.batch, saved ? std::move(*saved) : learner_->save(), learner_->theta_hat()};
     if (now.batch + 1 < study_->plan().batches) {
-      set_batch(ask(*learner_, now.condition, now.batch + 1));
+      auto following = ask(*learner_, now.condition, now.batch + 1);
+      told_ = std::move(shown_);  // the questions after the batch's last query are still about it
+      set_batch(std::move(following), now.batch + 1);
       fx.asked = asked_batch{now.condition, now.batch + 1, shown_};
     }
     return fx;
@@ -401,19 +405,20 @@ class session {
       out.batch = static_cast<Eigen::Index>(r / per_batch);
       const std::size_t within = r % per_batch;
       if (within < b * per_query) {
+        // The batch's last answer already asked the next batch: its after_query items are about
+        // the batch told.
+        const std::vector<query>& batch = out.batch == shown_batch_ ? shown_ : told_;
         const std::size_t q = within / per_query, sub = within % per_query;
         out.query = static_cast<Eigen::Index>(q);
         out.iteration = out.batch * s.plan().batch_size + out.query;
         if (sub == 0) {
           out.kind = step_kind::query;
-          out.pair = *shown_[q].pair;
-          out.candidate = shown_[q].index;
         } else {
           out.kind = step_kind::question;
           out.question = static_cast<Eigen::Index>(after_query[sub - 1]);
         }
-        out.pair = *shown_[q].pair;  // a question after a query is about that query
-        out.candidate = shown_[q].index;
+        out.pair = *batch[q].pair;  // a question after a query is about that query
+        out.candidate = batch[q].index;
       } else {
         out.kind = step_kind::question;
         out.question = static_cast<Eigen::Index>(after_batch[within - b * per_query]);
@@ -444,6 +449,8 @@ class session {
   bool paused_ = false;
   std::optional<any_learner> learner_;
   std::vector<query> shown_;              // the current batch, in the order shown
+  Eigen::Index shown_batch_ = 0;          // its index in the condition
+  std::vector<query> told_;               // the batch before it, in the order shown
   std::vector<std::size_t> asked_place_;  // by shown place: the place in the order asked
   std::vector<int> labels_;               // by shown place; −1 until answered
   std::size_t answered_ = 0;
