@@ -124,8 +124,8 @@ class simulated_participant {
         if (q.when == moment::after_query) {
           u = ease(difference(now.pair), theta_star(now.batch));
         } else if (q.when == moment::after_batch) {
-          const double c = theta_star(now.batch).dot(theta_star(now.batch - 1));
-          u = std::min(1.0, 1.0 - c);
+          // The first batch has no previous one, even when θ* changes at batch 0.
+          if (now.batch > 0) u = std::min(1.0, 1.0 - theta_star(now.batch).dot(theta_star(now.batch - 1)));
         } else {
           const Eigen::VectorXd r = s.trajectories().features.transpose() * theta_star(s.plan().batches - 1);
           const double lo = r.minCoeff(), hi = r.maxCoeff();
