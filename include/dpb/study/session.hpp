@@ -183,6 +183,8 @@ using stored_states = std::function<std::optional<std::string>(std::size_t condi
 ///     }
 class session {
  public:
+  /// Keeps a reference to `s`, which must outlive the session.
+  session(const study&& s, std::size_t participant) = delete;
   session(const study& s, std::size_t participant)
       : study_(&s), participant_(participant), order_(condition_order(s.conditions().size(), participant)) {
     start_condition();
@@ -217,7 +219,8 @@ class session {
   /// changes nothing) for a record of another condition or item, of the wrong kind, with a label
   /// not 0 or 1, a response time that is negative or not finite, a value outside the item's scale,
   /// while paused, or after the end; an experimenter event "resumed" when not paused, "paused"
-  /// when paused, or a note without text. If the learner throws, the session is unchanged too.
+  /// when paused, either after the end, or a note without text. Notes and environment changes
+  /// are taken at any time (a note after the end records the debriefing). If the learner throws, the session is unchanged too.
   effects apply(const record& r) { return apply(r, nullptr); }
 
   /// As `apply`, but a batch whose state `stored` returns is loaded from it instead of told.
@@ -288,6 +291,8 @@ class session {
   }
 
   void take_event(const experimenter_event& e) {
+    if (finished() && (e.kind == event_kind::paused || e.kind == event_kind::resumed))
+      refuse("the session is finished; it cannot be ", name_of(e.kind));
     if (e.kind == event_kind::paused && paused_) refuse("the participant is already paused");
     if (e.kind == event_kind::resumed && !paused_) refuse("the participant is not paused");
     if (e.kind == event_kind::note && e.text.empty()) refuse("a note needs text");
@@ -320,9 +325,9 @@ class session {
       dpb::detail::fail("dpb::study::session", "condition \"", study_->conditions()[c].name, "\" returned ", asked.size(),
                         " queries for a batch of ", b);
     for (const query& q : asked)
-      if (!q.pair || q.index < 0)
+      if (!q.pair || q.index < 0 || q.index >= study_->pool().size() || study_->pool().pair(q.index) != q.pair)
         dpb::detail::fail("dpb::study::session", "condition \"", study_->conditions()[c].name,
-                          "\" returned a query that is not a pair of the study's trajectories");
+                          "\" returned a query that is not a candidate of the study's pool");
     std::vector<std::size_t> place(asked.size());
     for (std::size_t k = 0; k < place.size(); ++k) place[k] = k;
     if (study_->plan().shuffle_queries) {

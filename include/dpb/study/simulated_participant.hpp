@@ -63,6 +63,8 @@ struct participant_model {
 ///     }
 class simulated_participant {
  public:
+  /// Keeps a reference to `s`, which must outlive the participant.
+  simulated_participant(const study&& s, std::uint64_t seed, participant_model model = {}) = delete;
   simulated_participant(const study& s, std::uint64_t seed, participant_model model = {})
       : study_(&s), seed_(seed), model_(model) {
     constexpr std::string_view who = "dpb::study::simulated_participant";

@@ -424,14 +424,18 @@ TEST_CASE("session refuses every item record after it finished", "[study][sessio
       check_refused(x, response{c, item, 4}, "finished");
       check_refused(x, acknowledgement{c, item}, "finished");
     }
-  // Experimenter events may come at any time (docs/study.md), a note after the end too; it
-  // changes nothing.
+  // Notes and environment changes may come at any time, a note after the end too; it changes
+  // nothing.
   const snapshot done(x);
   const auto fx = x.apply(experimenter_event{event_kind::note, "debriefed"});
   CHECK_FALSE(fx.told.has_value());
   CHECK_FALSE(fx.asked.has_value());
   CHECK(snapshot(x) == done);
   check_refused(x, experimenter_event{event_kind::note, ""}, "a note needs text");
+  // A finished session cannot be paused or resumed.
+  check_refused(x, experimenter_event{event_kind::paused, ""}, "cannot be paused");
+  check_refused(x, experimenter_event{event_kind::resumed, ""}, "cannot be resumed");
+  CHECK_FALSE(x.paused());
   CHECK(x.next().kind == step_kind::finished);
 }
 
@@ -536,4 +540,15 @@ TEST_CASE("any_learner: copies are independent, and save and load round-trip", "
   const dpb::study::any_learner g = quick_greedy().make(s.pool(), 1);
   CHECK_THROWS_AS(b.load(g.save()), dpb::format_error);
   CHECK(b.save() == a.save());
+}
+
+TEST_CASE("session refuses a learner that hands out queries of another pool", "[study][session][errors]") {
+  // The learner is built on a pool of its own (other trajectories), not the study's.
+  const Eigen::MatrixXd other = Eigen::MatrixXd::Random(trajectories().features.rows(), 60);
+  std::vector<dpb::study::condition> conditions{
+      {"Elsewhere", [other](const dpb::pair_pool&, std::uint64_t) {
+         return dpb::study::any_learner(dpb::make_paper_dpb(dpb::pair_pool::halves(other)));
+       }}};
+  const auto s = make_study(real_world_plan(), std::move(conditions));
+  CHECK_THROWS_WITH(session(s, 0), Catch::Contains("not a candidate of the study's pool"));
 }
