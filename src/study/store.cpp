@@ -51,6 +51,7 @@ CREATE TABLE records(
   trajectory_a INTEGER,
   trajectory_b INTEGER,
   candidate INTEGER,
+  a_on_right INTEGER,
   label INTEGER,
   response_ms REAL,
   question TEXT,
@@ -476,7 +477,7 @@ recorded study_store::record(std::size_t participant, const ds::record& r) {
   statement ins(db_,
                 "INSERT INTO records(participant, seq, kind, condition, position, item, batch, query, iteration, "
                 "trajectory_a, trajectory_b, candidate, label, response_ms, question, value, event_kind, text, "
-                "recorded_ms) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+                "recorded_ms, a_on_right) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   ins.bind(1, std::int64_t(participant)).bind(2, seq).bind(19, now_ms());
   const bool done = live.finished();
   const auto opt = [](Eigen::Index v) { return v < 0 ? std::optional<std::int64_t>() : std::optional<std::int64_t>(v); };
@@ -492,6 +493,7 @@ recorded study_store::record(std::size_t participant, const ds::record& r) {
               .bind(10, std::int64_t(now.pair.a))
               .bind(11, std::int64_t(now.pair.b))
               .bind(12, std::int64_t(now.candidate))
+              .bind(20, std::int64_t(now.a_on_right ? 1 : 0))
               .bind(13, std::int64_t(x.label))
               .bind(14, x.response_ms);
         } else if constexpr (std::is_same_v<T, ds::response>) {
@@ -606,7 +608,7 @@ study_tables study_store::tables() const {
   };
   statement q(db_,
               "SELECT participant, kind, condition, position, item, batch, query, iteration, trajectory_a, "
-              "trajectory_b, label, response_ms, question, value, recorded_ms FROM records WHERE kind IN "
+              "trajectory_b, label, response_ms, question, value, recorded_ms, a_on_right FROM records WHERE kind IN "
               "('answer', 'response') ORDER BY participant, seq");
   while (q.step()) {
     if (q.text(1) == "answer") {
@@ -623,6 +625,7 @@ study_tables study_store::tables() const {
       a.label = q.integer(10);
       a.response_ms = q.real(11);
       a.recorded_ms = q.integer(14);
+      a.a_on_right = q.integer(15) != 0;
       t.answers.push_back(std::move(a));
     } else {
       response_row r;

@@ -302,8 +302,8 @@ constexpr std::array<std::string_view, 7> top_fields = {"name",       "descripti
 constexpr std::array<std::string_view, 4> environment_fields = {"environment", "count", "seed", "pairs"};
 constexpr std::array<std::string_view, 3> file_fields = {"features", "media", "pairs"};
 constexpr std::array<std::string_view, 3> condition_fields = {"name", "learner", "settings"};
-constexpr std::array<std::string_view, 5> schedule_fields = {"batches", "batch_size", "show_best", "shuffle_queries",
-                                                             "questionnaire"};
+constexpr std::array<std::string_view, 6> schedule_fields = {"batches",         "batch_size",      "show_best",
+                                                             "shuffle_queries", "randomise_sides", "questionnaire"};
 constexpr std::array<std::string_view, 6> item_fields = {"id", "text", "points", "low", "high", "when"};
 constexpr std::array<std::string_view, 7> simulation_fields = {
     "seed", "change_batch", "likert_noise", "rt_floor_ms", "rt_scale_ms", "rt_tau", "rt_noise"};
@@ -424,6 +424,7 @@ dpb::study::schedule parse_schedule(const json* value, std::string_view source) 
   plan.batch_size = r.integer("batch_size", plan.batch_size, 1, max_count);
   plan.show_best = r.boolean("show_best", plan.show_best);
   plan.shuffle_queries = r.boolean("shuffle_queries", plan.shuffle_queries);
+  plan.randomise_sides = r.boolean("randomise_sides", plan.randomise_sides);
   if (const json* items = r.find("questionnaire")) {
     const std::string path = r.field("questionnaire");
     if (!items->is_array()) fail(source, path, "must be an array of items, not ", what_is(*items));
@@ -659,6 +660,7 @@ bool operator==(const study_definition& a, const study_definition& b) {
   return a.name == b.name && a.description == b.description && a.seed == b.seed && a.trajectories == b.trajectories &&
          a.conditions == b.conditions && p.batches == q.batches && p.batch_size == q.batch_size &&
          p.questionnaire == q.questionnaire && p.show_best == q.show_best && p.shuffle_queries == q.shuffle_queries &&
+         p.randomise_sides == q.randomise_sides &&
          a.simulation == b.simulation;
 }
 
@@ -739,6 +741,7 @@ json to_json(const study_definition& d) {
                    {"batch_size", d.plan.batch_size},
                    {"show_best", d.plan.show_best},
                    {"shuffle_queries", d.plan.shuffle_queries},
+                   {"randomise_sides", d.plan.randomise_sides},
                    {"questionnaire", std::move(items)}};
 
   const dpb::study::participant_model& m = d.simulation.model;

@@ -89,11 +89,11 @@ void write_csv(const study_tables& tables, const std::filesystem::path& dir) {
   save("participants.csv", participants);
 
   csv_text answers(
-      "participant,condition,position,item,batch,query,iteration,trajectory_a,trajectory_b,label,response_ms,"
-      "recorded_ms");
+      "participant,condition,position,item,batch,query,iteration,trajectory_a,trajectory_b,a_on_right,label,"
+      "response_ms,recorded_ms");
   for (const answer_row& r : tables.answers) {
     answers << r.participant << r.condition << r.position << r.item << r.batch << r.query << r.iteration
-            << r.trajectory_a << r.trajectory_b << r.label << r.response_ms << r.recorded_ms;
+            << r.trajectory_a << r.trajectory_b << r.a_on_right << r.label << r.response_ms << r.recorded_ms;
     answers.end();
   }
   save("answers.csv", answers);

@@ -38,6 +38,7 @@ struct answer_row {
   std::int64_t label = 0;        // 1: A preferred, 0: B
   double response_ms = 0.0;
   std::int64_t recorded_ms = 0;
+  bool a_on_right = false;       // A was shown on the right (B on the left)
 };
 
 struct response_row {

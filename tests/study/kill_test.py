@@ -49,7 +49,7 @@ def rows(db):
                 "ORDER BY participant").fetchall(),
             "records": con.execute(
                 "SELECT participant, seq, kind, condition, position, item, batch, query, iteration, trajectory_a, "
-                "trajectory_b, candidate, label, response_ms, question, value, event_kind, text FROM records "
+                "trajectory_b, candidate, a_on_right, label, response_ms, question, value, event_kind, text FROM records "
                 "ORDER BY participant, seq").fetchall(),
             "batches": con.execute("SELECT * FROM batches ORDER BY participant, condition, batch").fetchall(),
             "learner_states": con.execute(

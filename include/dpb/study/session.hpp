@@ -73,6 +73,7 @@ struct step {
   Eigen::Index candidate = -1;   ///< query (and a question after it): its column in the study's pool
   Eigen::Index question = -1;    ///< question: its index in the questionnaire
   Eigen::Index trajectory = -1;  ///< show_best and the questions after it: the trajectory with the largest Φᵀθ̂
+  bool a_on_right = false;       ///< query (and a question after it): show A (pair.a) on the right, B on the left
 
   friend bool operator==(const step&, const step&) = default;
 };
@@ -170,7 +171,9 @@ using stored_states = std::function<std::optional<std::string>(std::size_t condi
 ///
 /// Each condition runs: its start; `batches` batches, each of b queries (asked of the learner
 /// together, shown in a shuffled order if the study says so), every query followed by the
-/// after_query items and every batch by the after_batch items; the learner is told a batch when
+/// after_query items and every batch by the after_batch items (A is shown on the right for a
+/// random half of the queries if the study says so: `step::a_on_right`, drawn from the study's
+/// seed, the participant, the condition, the batch and the query's place); the learner is told a batch when
 /// its last query is answered; then the best trajectory under θ̂ (if show_best) and the
 /// after_condition items.
 ///
@@ -205,6 +208,7 @@ class session {
       now.kind = step_kind::paused;
       now.batch = now.query = now.iteration = now.candidate = now.question = now.trajectory = -1;
       now.pair = {-1, -1};
+      now.a_on_right = false;
     }
     return now;
   }
@@ -424,6 +428,9 @@ class session {
         }
         out.pair = *batch[q].pair;  // a question after a query is about that query
         out.candidate = batch[q].index;
+        // Which side A is shown on: one fair bit per query, from the study's seed alone.
+        out.a_on_right = s.plan().randomise_sides &&
+                         (derived("side/" + std::to_string(q), out.condition, out.batch) >> 63) != 0;
       } else {
         out.kind = step_kind::question;
         out.question = static_cast<Eigen::Index>(after_batch[within - b * per_query]);

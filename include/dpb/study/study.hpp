@@ -56,6 +56,7 @@ struct schedule {
   std::vector<likert_item> questionnaire = paper_questionnaire();
   bool show_best = true;        ///< show the best trajectory under θ̂ before the after_condition items
   bool shuffle_queries = true;  ///< show a batch's queries in a random order (§8.1.2)
+  bool randomise_sides = true;  ///< show A on the right for a random half of the queries (step::a_on_right)
 };
 
 /// A user study: a name, its trajectories, its conditions (each participant meets every

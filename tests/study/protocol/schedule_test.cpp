@@ -477,3 +477,37 @@ TEST_CASE("queries: shuffled, the same candidates as asked in a permuted order",
   }
   CHECK(reordered > 30);  // of 40 batches of 6: the identity would come 1 in 720
 }
+
+TEST_CASE("schedule: A is shown on the right for about half of the queries, the same for a query and its questions",
+          "[study][schedule]") {
+  const dpb::study::study s("sides", dpb_study_test::trajectories(), dpb_study_test::two_dpb(),
+                            dpb_study_test::simulation_plan(), 11);
+  dpb::study::session x(s, 0);
+  std::size_t queries = 0, right = 0;
+  bool last = false;
+  for (auto now = x.next(); now.kind != dpb::study::step_kind::finished; now = x.next()) {
+    if (now.kind == dpb::study::step_kind::query) {
+      ++queries;
+      right += now.a_on_right;
+      last = now.a_on_right;
+    } else if (now.kind == dpb::study::step_kind::question && now.query >= 0) {
+      CHECK(now.a_on_right == last);  // the question after a query is about that query, as shown
+    } else {
+      CHECK_FALSE(now.a_on_right);
+    }
+    x.apply(dpb_study_test::deterministic_response(s, now));
+  }
+  REQUIRE(queries == 60);
+  // A fair bit per query: 60 draws land outside [15, 45] with probability below 10⁻⁴.
+  CHECK(right >= 15);
+  CHECK(right <= 45);
+
+  auto plan = dpb_study_test::simulation_plan();
+  plan.randomise_sides = false;
+  const dpb::study::study fixed("sides", dpb_study_test::trajectories(), dpb_study_test::two_dpb(), plan, 11);
+  dpb::study::session y(fixed, 0);
+  for (auto now = y.next(); now.kind != dpb::study::step_kind::finished; now = y.next()) {
+    CHECK_FALSE(now.a_on_right);
+    y.apply(dpb_study_test::deterministic_response(fixed, now));
+  }
+}

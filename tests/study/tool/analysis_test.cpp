@@ -102,7 +102,7 @@ study_tables hand_tables() {
             t.events.push_back({p, name, position, item, batch, "environment_changed", "wine glass", clock});
           const double ms = c == 0 ? 1000.0 * double(p + 1) + 100.0 * double(iteration)
                                    : 500.0 * double(p + 1) + 50.0 * double(iteration);
-          t.answers.push_back({p, name, position, item++, batch, query, iteration, 0, 1, 1, ms, clock++});
+          t.answers.push_back({p, name, position, item++, batch, query, iteration, 0, 1, 1, ms, clock++, false});
           t.responses.push_back({p, name, position, item++, batch, query, "Q2", "after_query", q2[c][p][iteration], clock++});
         }
         t.responses.push_back({p, name, position, item++, batch, -1, "Q3", "after_batch", q3[c][p][batch], clock++});
@@ -114,7 +114,7 @@ study_tables hand_tables() {
   }
   // P05 answered one query of DPB: an incomplete condition, left out (its 99999 ms would show).
   t.participants.push_back({4, "P05", "DPB;Greedy", "active", false, "", "", -1, clock});
-  t.answers.push_back({4, "DPB", 0, 1, 0, 0, 0, 0, 1, 0, 99999.0, clock++});
+  t.answers.push_back({4, "DPB", 0, 1, 0, 0, 0, 0, 1, 0, 99999.0, clock++, false});
   t.responses.push_back({4, "DPB", 0, 2, 0, 0, "Q2", "after_query", 1, clock++});
   return t;
 }
@@ -218,7 +218,7 @@ TEST_CASE("write_csv: header lines, shortest decimals and RFC 4180 quoting", "[s
   t.batches = 1;
   t.batch_size = 1;
   t.participants.push_back({0, "P,1", "A", "finished", true, "0.1 -2", "", -1, 42});
-  t.answers.push_back({0, "A", 0, 1, 0, 0, 0, 3, 7, 1, 1234.5, 43});
+  t.answers.push_back({0, "A", 0, 1, 0, 0, 0, 3, 7, 1, 1234.5, 43, true});
   t.events.push_back({0, "A", 0, 1, 0, "note", "she said \"stop\", then\nwent on", 44});
   output_dir out("quoting");
   dpb::study_tool::write_csv(t, out.path());
@@ -228,8 +228,8 @@ TEST_CASE("write_csv: header lines, shortest decimals and RFC 4180 quoting", "[s
         "participant,label,order,status,simulated,theta_before,theta_after,change_batch,created_ms\n"
         "0,\"P,1\",A,finished,1,0.1 -2,,-1,42\n");
   CHECK(slurp(out.path() / "answers.csv") ==
-        "participant,condition,position,item,batch,query,iteration,trajectory_a,trajectory_b,label,response_ms,"
-        "recorded_ms\n0,A,0,1,0,0,0,3,7,1,1234.5,43\n");
+        "participant,condition,position,item,batch,query,iteration,trajectory_a,trajectory_b,a_on_right,label,"
+        "response_ms,recorded_ms\n0,A,0,1,0,0,0,3,7,1,1,1234.5,43\n");
   CHECK(slurp(out.path() / "events.csv") ==
         "participant,condition,position,item,batch,kind,text,recorded_ms\n"
         "0,A,0,1,0,note,\"she said \"\"stop\"\", then\nwent on\",44\n");
@@ -377,7 +377,7 @@ TEST_CASE("analyze: random tables, three conditions", "[study][tool][analysis]")
         for (std::int64_t query = 0; query < 2; ++query) {
           if (query == 0 && batch == 1 + p % 2)
             t.events.push_back({p, name, position, item, batch, "environment_changed", "", 0});
-          t.answers.push_back({p, name, position, item++, batch, query, batch * 2 + query, 0, 1, 1, ms(rng), 0});
+          t.answers.push_back({p, name, position, item++, batch, query, batch * 2 + query, 0, 1, 1, ms(rng), 0, false});
           t.responses.push_back({p, name, position, item++, batch, query, "Q2", "after_query", likert(rng), 0});
         }
         t.responses.push_back({p, name, position, item++, batch, -1, "Q3", "after_batch", likert(rng), 0});

@@ -97,6 +97,7 @@ TEST_CASE("study files: the 8.1 example reads as the paper's real-world design a
   CHECK(d.plan.batch_size == 4);
   CHECK(d.plan.show_best);
   CHECK(d.plan.shuffle_queries);
+  CHECK(d.plan.randomise_sides);
   CHECK(d.plan.questionnaire == dpb::study::paper_questionnaire());
   CHECK(d.simulation.model.change_batch == 1);
 
@@ -234,6 +235,7 @@ TEST_CASE("study files: to_json writes every field and reads back as the same de
         {"batch_size", 2},
         {"show_best", false},
         {"shuffle_queries", false},
+        {"randomise_sides", false},
         {"questionnaire",
          {{{"id", "fun"},
            {"text", "Was it fun?"},
@@ -259,7 +261,7 @@ TEST_CASE("study files: to_json writes every field and reads back as the same de
     CHECK(j.size() == 7);
     CHECK(j.at("trajectories").size() == (d.trajectories.environment.empty() ? 3u : 4u));
     for (const json& c : j.at("conditions")) CHECK(c.at("settings").size() == (c.at("learner") == "dpb" ? 7u : 3u));
-    CHECK(j.at("schedule").size() == 5);
+    CHECK(j.at("schedule").size() == 6);
     for (const json& q : j.at("schedule").at("questionnaire")) CHECK(q.size() == 6);
     CHECK(j.at("simulation").size() == 7);
     if (d.trajectories.environment.empty())
