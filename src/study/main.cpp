@@ -7,8 +7,11 @@
 //   dpb-study status --db FILE                    participants, how far each got, the last events
 //   dpb-study export --db FILE --out DIR          everything as CSV
 //   dpb-study analyze --db FILE --out DIR         Figures 5 and 6, the tests, REPORT.md, the CSV
+//   dpb-study serve --db FILE [--host H] [--port P]
+//                                                 the participant's and experimenter's pages
 
 #include "study/analysis.hpp"
+#include "study/server.hpp"
 #include "study/store.hpp"
 #include "study/study_file.hpp"
 #include "study/tables.hpp"
@@ -20,6 +23,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <exception>
@@ -27,6 +31,7 @@
 #include <iomanip>
 #include <iostream>
 #include <optional>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -171,6 +176,31 @@ int cmd_status(const std::string& db, std::size_t last) {
   return 0;
 }
 
+// Serves until SIGINT or SIGTERM (waited for by a thread of its own, which stops the server).
+int cmd_serve(const std::string& db, const tool::server_options& options) {
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);  // every thread started below inherits the mask
+  tool::study_store store(db);
+  tool::study_server server(store, options);
+  const int port = server.bind();
+  std::cout << "dpb-study: serving \"" << store.study().name() << "\" at http://" << server.host() << ":" << port
+            << "/\nexperimenter page: http://" << server.host() << ":" << port << "/x#token=" << server.token()
+            << std::endl;
+  std::thread waiter([&] {
+    int received = 0;
+    sigwait(&signals, &received);
+    server.stop();
+  });
+  server.listen();
+  pthread_kill(waiter.native_handle(), SIGTERM);  // wake the waiter if the server stopped on its own
+  waiter.join();
+  std::cout << "dpb-study: stopped" << std::endl;
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -217,6 +247,13 @@ int main(int argc, char** argv) {
   analyze->add_option("--out", out, "the output directory")->required();
   analyze->add_option("--reference", analysis.reference, "compare every condition with this one (default: all pairs)");
 
+  tool::server_options serving;
+  CLI::App* serve = app.add_subcommand("serve", "Serve the participant's and the experimenter's pages (docs/study.md)");
+  serve->add_option("--db", db, "the study database")->required()->check(CLI::ExistingFile);
+  serve->add_option("--host", serving.host, "the address to listen on (default 127.0.0.1: this computer only)");
+  serve->add_option("--port", serving.port, "the port (0: any free port)")->check(CLI::Range(0, 65535));
+  serve->add_option("--token", serving.token, "the experimenter's token (default: a random one, printed)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*create) return cmd_new(study_file, db, cache);
@@ -229,6 +266,7 @@ int main(int argc, char** argv) {
       std::cout << "wrote " << out << "\n";
       return 0;
     }
+    if (*serve) return cmd_serve(db, serving);
     if (*analyze) {
       const tool::study_store store(db);
       tool::analyze(store.tables(), out, analysis);

@@ -516,6 +516,14 @@ recorded study_store::record(std::size_t participant, const ds::record& r) {
   return recorded::stored;
 }
 
+std::optional<bool> study_store::recorded_side(std::size_t participant, std::size_t condition,
+                                               std::size_t item) const {
+  statement q(db_, "SELECT a_on_right FROM records WHERE participant = ? AND condition = ? AND item = ? AND kind = 'answer'");
+  q.bind(1, std::int64_t(participant)).bind(2, std::int64_t(condition)).bind(3, std::int64_t(item));
+  if (!q.step()) return std::nullopt;
+  return q.integer(0) != 0;
+}
+
 bool study_store::has_event(std::size_t participant, std::size_t condition, std::size_t item,
                             ds::event_kind kind) const {
   statement q(db_,

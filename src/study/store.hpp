@@ -98,6 +98,9 @@ class study_store {
   // database is unchanged. Experimenter events are always new records.
   recorded record(std::size_t participant, const dpb::study::record& r);
 
+  // The side A was shown on for an answer already recorded at (condition, item), if there is one.
+  std::optional<bool> recorded_side(std::size_t participant, std::size_t condition, std::size_t item) const;
+
   // Whether the participant has an experimenter event of `kind` recorded at (condition, item).
   bool has_event(std::size_t participant, std::size_t condition, std::size_t item, dpb::study::event_kind kind) const;
 
