@@ -22,6 +22,11 @@ if(TARGET dpb-study AND NOT DPB_SANITIZE)
            COMMAND ${dpb_python} ${CMAKE_CURRENT_SOURCE_DIR}/kill_test.py $<TARGET_FILE:dpb-study>
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/driver-study.json ${CMAKE_CURRENT_BINARY_DIR}/kill)
   set_tests_properties(study_kill PROPERTIES LABELS "study;long" TIMEOUT 900)
+  # dpb-study serve through its JSON API on loopback: bad requests, tokens, a restart.
+  add_test(NAME study_server
+           COMMAND ${dpb_python} ${CMAKE_CURRENT_SOURCE_DIR}/server_test.py $<TARGET_FILE:dpb-study>
+                   ${CMAKE_CURRENT_BINARY_DIR}/server)
+  set_tests_properties(study_server PROPERTIES LABELS study TIMEOUT 300)
   if(TARGET dpb::tosser)
     add_test(NAME study_end_to_end
              COMMAND ${dpb_python} ${CMAKE_CURRENT_SOURCE_DIR}/end_to_end.py $<TARGET_FILE:dpb-study>
