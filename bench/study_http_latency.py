@@ -41,6 +41,7 @@ try:
 
     times = {}
     page_bytes = 0
+    query_bytes = []
     for k in range(participants):
         url = call("POST", "/api/x/participants", {"label": f"B{k}"}, "t" * 8)["url"]
         token = url[3:]
@@ -63,12 +64,14 @@ try:
                 step = call("POST", f"/api/p/{token}/response", dict(where, value=4))["next"]
                 if step["kind"] == "query":  # the next query's two drawings, as the page fetches them
                     t0 = time.perf_counter()
-                    call("GET", f"/api/p/{token}/trajectory/{step['query']['left']}")
-                    call("GET", f"/api/p/{token}/trajectory/{step['query']['right']}")
+                    left = call("GET", f"/api/p/{token}/trajectory/{step['query']['left']}")
+                    right = call("GET", f"/api/p/{token}/trajectory/{step['query']['right']}")
                     times.setdefault(("drawings", False), []).append((time.perf_counter() - t0) * 1000)
+                    query_bytes.append(len(json.dumps(step)) + len(json.dumps(left)) + len(json.dumps(right)))
             else:
                 step = call("POST", f"/api/p/{token}/continue", where)["next"]
-    print(f"participant page: {page_bytes} bytes")
+    print(f"participant page: {page_bytes} bytes; one query (its step and two drawings): "
+          f"{sorted(query_bytes)[len(query_bytes) // 2]} bytes (median)")
     for (condition, ends), v in sorted(times.items(), key=lambda kv: (kv[0][0], kv[0][1])):
         v.sort()
         what = "two drawings of a query" if condition == "drawings" else \
