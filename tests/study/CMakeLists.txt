@@ -34,4 +34,14 @@ if(TARGET dpb-study AND NOT DPB_SANITIZE)
                      ${CMAKE_CURRENT_SOURCE_DIR}/check_analysis.py)
     set_tests_properties(study_end_to_end PROPERTIES LABELS "study;long" TIMEOUT 900)
   endif()
+  # study_browser: dpb-study serve and its pages in headless Chromium (python3-selenium and
+  # chromedriver): a scripted participant plays a whole session in each environment and on a
+  # user's set with images, through a server kill and a pause; the database must hold exactly
+  # what was clicked (browser_test.py).
+  if(TARGET dpb::tosser AND TARGET dpb::avoiding)
+    add_test(NAME study_browser
+             COMMAND ${dpb_python} ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.py $<TARGET_FILE:dpb-study>
+                     ${CMAKE_CURRENT_BINARY_DIR}/browser)
+    set_tests_properties(study_browser PROPERTIES LABELS "study;long;browser" TIMEOUT 900)
+  endif()
 endif()

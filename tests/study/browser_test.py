@@ -138,6 +138,10 @@ def http(base, method, path, body=None, token=None):
         return e.code, json.loads(e.read() or b"null")
 
 
+def http_event(server, kind, text=""):
+    return http(server.base, "POST", "/api/x/event", {"participant": "P01", "kind": kind, "text": text}, TOKEN)
+
+
 def page_text(base, path):
     with urllib.request.urlopen(base + path, timeout=60) as r:
         return r.read().decode()
@@ -419,13 +423,16 @@ def check_experimenter_page(driver, base):
     wait_for(driver, "P01 on the experimenter's page",
              lambda d: d.find_elements(By.CSS_SELECTOR, 'tr[data-label="P01"]') and d.find_element(By.ID, "app").is_displayed())
     row = driver.find_element(By.CSS_SELECTOR, 'tr[data-label="P01"]').text
-    if "/ 26" not in row or "DPB" not in row and "Greedy" not in row:
-        fail(f"the experimenter's row of P01 lacks the progress or condition: {row!r}")
+    if "26 / 26" not in row or "finished" not in row:
+        fail(f"the experimenter's row of P01 does not show the finished session: {row!r}")
     driver.find_element(By.ID, "label").send_keys("P02")
     driver.find_element(By.ID, "add-button").click()
     wait_for(driver, "the link of P02", lambda d: d.find_element(By.ID, "new-url").text.startswith(base + "/p/"))
     link = driver.find_element(By.ID, "new-url").text
     wait_for(driver, "P02 in the table", lambda d: d.find_elements(By.CSS_SELECTOR, 'tr[data-label="P02"]'))
+    row = driver.find_element(By.CSS_SELECTOR, 'tr[data-label="P02"]').text
+    if "0 / 26" not in row or not any(c["name"] in row for c in CONDITIONS):
+        fail(f"the experimenter's row of P02 lacks the progress or the condition: {row!r}")
     driver.find_element(By.ID, "label").send_keys("P02")
     driver.find_element(By.ID, "add-button").click()
     wait_for(driver, "the taken label refused", lambda d: "taken" in d.find_element(By.ID, "add-error").text)
@@ -489,20 +496,31 @@ def run_study(exe, work, env, driver, screenshots):
                 print(f"browser_test: driver: killed the server at {key}, restarted on port "
                       f"{server.base.rsplit(':', 1)[1]}; the page went on at the same query", flush=True)
         if env == "media" and not paused and session.questions >= 2:
+            # At a question with a value chosen, the experimenter pauses and the participant clicks
+            # Next at once: refused (or the page saw the pause first); the page shows the pause by
+            # itself, and after the resume the same question again, with no value chosen.
             key = wait_new_step(driver, session.handled)
-            http_event = lambda kind: http(server.base, "POST", "/api/x/event", {"participant": "P01", "kind": kind}, TOKEN)
-            if http_event("paused")[0] != 200:
-                fail("media: pausing refused")
-            events.append(("paused", ""))
-            wait_for(driver, "the page to show the pause", lambda d: current_key(d).startswith("paused|"))
-            if "The session is paused" not in driver.find_element(By.ID, "stage").text:
-                fail("media: the paused page does not say so")
-            if http_event("resumed")[0] != 200:
-                fail("media: resuming refused")
-            events.append(("resumed", ""))
-            wait_for(driver, "the page to go on after the pause", lambda d: current_key(d) == key)
-            session.handled = "paused"
-            paused = True
+            if key.startswith("question|"):
+                driver.find_element(By.CSS_SELECTOR, '.scale button[data-value="3"]').click()
+                wait_for(driver, "Next", lambda d: enabled(d, "#next"))
+                if http_event(server, "paused")[0] != 200:
+                    fail("media: pausing refused")
+                js(driver, "const b = document.getElementById('next'); if (b) b.click();")
+                events.append(("paused", ""))
+                wait_for(driver, "the page to show the pause", lambda d: current_key(d).startswith("paused|"))
+                if "The session is paused" not in driver.find_element(By.ID, "stage").text:
+                    fail("media: the paused page does not say so")
+                refused = "not recorded" in driver.find_element(By.ID, "note").text
+                if http_event(server, "resumed")[0] != 200:
+                    fail("media: resuming refused")
+                events.append(("resumed", ""))
+                wait_for(driver, "the page to go on after the pause", lambda d: current_key(d) == key)
+                if enabled(driver, "#next"):
+                    fail("media: after the pause the question still has a value chosen")
+                session.handled = "paused"
+                paused = True
+                print("browser_test: media: paused and resumed at " + key +
+                      (" (the Next clicked during the pause was refused)" if refused else ""), flush=True)
         if not session.step():
             break
     if env == "driver" and not killed:
