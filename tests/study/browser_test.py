@@ -12,12 +12,15 @@ were shown on each side, every response with its value, every acknowledgement, a
 Also:
 - on the first query of each study, both panels must be drawn (many distinct pixel values) and
   differ; a screenshot is written to SCREENSHOTS/query-ENV.png (docs/study/ keeps them);
-- Driver: the server is killed (SIGKILL) in the middle of a batch and started again on the same
-  database on a new port; the page reopened at the new address shows the same item, with the
-  same two trajectories, and a repeated submission of the last answer is a duplicate;
-- the user's set: the experimenter pauses and resumes the session (the page shows the pause by
-  itself), the experimenter's page shows the participant with the token, refuses without it or
-  with a wrong one, and enrols a second participant through its form;
+- Driver: the server is killed (SIGKILL) in the middle of the session, with a batch half
+  answered, and started again on the same database on a new port; the page notices the lost
+  connection, and reopened at the new address shows the same item with the same two
+  trajectories; a repeated submission of the last answer is a duplicate;
+- Tosser: a reload shows the current item again, afresh;
+- the user's set: the experimenter pauses while a Likert value is chosen and Next is clicked
+  (refused, or the page saw the pause first), the page shows the pause by itself, and after the
+  resume the same question; the experimenter's page shows the participant with the token,
+  refuses without it or with a wrong one, and enrols a second participant through its form;
 - the pages load nothing from elsewhere.
 
 usage: browser_test.py DPB_STUDY WORK_DIR [--screenshots DIR] [--only ENV ...]
@@ -460,10 +463,10 @@ def run_study(exe, work, env, driver, screenshots):
     driver.get(server.base + url)
     session = Session(driver, env, "P01", screenshots)
     events = []
-    killed = paused = False
+    killed = paused = reloaded = False
     while True:
-        if env == "driver" and not killed and session.queries >= 3:
-            # In the middle of a batch (its first answer given): kill, restart, reopen.
+        if env == "driver" and not killed and session.queries >= 5:
+            # In the middle of the session and of a batch (its first answer given): kill, restart, reopen.
             key = wait_new_step(driver, session.handled)
             if not key.startswith("query|"):
                 key = None
@@ -521,12 +524,24 @@ def run_study(exe, work, env, driver, screenshots):
                 paused = True
                 print("browser_test: media: paused and resumed at " + key +
                       (" (the Next clicked during the pause was refused)" if refused else ""), flush=True)
+        if env == "tosser" and not reloaded and session.questions >= 3:
+            # A reload shows the current item again, afresh.
+            key = wait_new_step(driver, session.handled)
+            if key.startswith("question|"):
+                driver.find_element(By.CSS_SELECTOR, '.scale button[data-value="6"]').click()
+                driver.refresh()
+                wait_for(driver, "the same step after a reload", lambda d: current_key(d) == key)
+                if enabled(driver, "#next"):
+                    fail("tosser: after a reload the question still has a value chosen")
+                reloaded = True
         if not session.step():
             break
     if env == "driver" and not killed:
         fail("driver: the server was never killed")
     if env == "media" and not paused:
         fail("media: the session was never paused")
+    if env == "tosser" and not reloaded:
+        fail("tosser: the page was never reloaded")
     status, s = http(server.base, "GET", "/api/x/status", token=TOKEN)
     p = next(p for p in s["participants"] if p["label"] == "P01")
     if (p["items_done"], p["items_total"], p["next"]) != (26, 26, "finished"):
