@@ -5,9 +5,10 @@ on the same database, ends with exactly the database of an uninterrupted run.
 usage: kill_test.py DPB_STUDY STUDY_FILE WORK_DIR [--participants N] [--kills K] [--seed S]
 
 Runs the simulation once without interruption (the reference), then again on a fresh database
-while killing the process after a random delay (its start-up time S times a uniform number in [0.5, 1],
-plus a uniform delay in [0, (T − S)/15], T the reference's run time)
-until it finishes, at least K times while it was running. Then compares every table row by row
+while killing the process, until it finishes, at least K times while it was running: one kill in
+five at a random moment of its start-up (uniform in [0, S], S a finished run's start-up time), the
+others after it has written at least one new record (waited for by polling the database), plus a
+uniform delay in [0, (T − S)/15], T the reference's run time. Then compares every table row by row
 (the learner states byte for byte), leaving out only the wall-clock times of the records. Every
 process it starts is killed by its pid at the end, whatever the outcome.
 """
@@ -35,6 +36,31 @@ def run(cmd):
     running.remove(p)
     if p.returncode != 0:
         sys.exit(f"kill_test: {' '.join(cmd)} failed ({p.returncode}): {err.decode(errors='replace')}")
+
+
+def record_count(db):
+    con = sqlite3.connect(f"file:{db}?mode=ro", uri=True)
+    try:
+        return con.execute("SELECT COUNT(*) FROM records").fetchone()[0]
+    finally:
+        con.close()
+
+
+def wait_or_timeout(p, seconds):
+    """True if the process ended within `seconds`."""
+    try:
+        p.wait(timeout=seconds)
+        return True
+    except subprocess.TimeoutExpired:
+        return False
+
+
+def wait_for_progress(p, db, before):
+    """Waits until the database holds more records than `before` (True if the process ended first)."""
+    while record_count(db) <= before:
+        if wait_or_timeout(p, 0.001):
+            return True
+    return False
 
 
 def rows(db):
@@ -95,19 +121,24 @@ def main():
         restarts += 1
         if restarts > 40 * a.kills:
             sys.exit(f"kill_test: not finished after {restarts} restarts")
+        before = record_count(killed)
         p = start(simulate(killed))
-        delay = startup * rng.uniform(0.5, 1.0) + rng.uniform(0.0, work / 15.0)
-        try:
-            p.wait(timeout=delay)
-        except subprocess.TimeoutExpired:
-            os.kill(p.pid, signal.SIGKILL)
+        if kills < a.kills:
+            if rng.random() < 0.2:
+                # A kill during start-up (opening, replaying), before anything new is written.
+                finished = wait_or_timeout(p, rng.uniform(0.0, startup))
+            else:
+                # A kill after at least one new record, at a random moment of the work that follows.
+                finished = wait_for_progress(p, killed, before) or wait_or_timeout(p, rng.uniform(0.0, work / 15.0))
+            if not finished:
+                os.kill(p.pid, signal.SIGKILL)
+                p.wait()
+                running.remove(p)
+                kills += 1
+                progress.append(record_count(killed))
+                continue
+        else:
             p.wait()
-            running.remove(p)
-            kills += 1
-            con = sqlite3.connect(killed)
-            progress.append(con.execute("SELECT COUNT(*) FROM records").fetchone()[0])
-            con.close()
-            continue
         running.remove(p)
         if p.returncode != 0:
             sys.exit(f"kill_test: simulate failed after a restart ({p.returncode}): "
