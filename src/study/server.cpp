@@ -223,48 +223,42 @@ void study_server::routes() {
       res.set_content(std::move(bytes), content_type(media[id]).c_str());
     });
   });
-  h.Post(R"(/api/p/([0-9a-f]{32})/answer)",
-         [this, participant_of, condition_of_part, item_of, outcome](const httplib::Request& req, httplib::Response& res) {
-           const std::lock_guard lock(mutex_);
-           guarded(res, [&] {
-             const std::size_t p = participant_of(req);
-             const nlohmann::json body = body_of(req);
-             const std::size_t c = condition_of_part(p, body);
-             const std::size_t item = item_of(body);
-             const auto choice = field<std::string>(body, "choice");
-             if (choice != "left" && choice != "right")
-               throw http_error{400, "choice = \"" + choice + "\" must be \"left\" or \"right\""};
-             const auto ms = field<double>(body, "response_ms");
-             // Which side A was on: the current item's, or the one stored with an answer already given.
-             bool a_on_right = false;
-             const ds::step now = store_.next(p);
-             if (now.kind == ds::step_kind::query && now.condition == c && now.item == item) a_on_right = now.a_on_right;
-             else if (const auto stored = store_.recorded_side(p, c, item)) a_on_right = *stored;
-             const int label = (choice == "left") != a_on_right ? 1 : 0;
-             outcome(res, p, store_.record(p, ds::answer{c, item, label, ms}));
+  // A participant's record: the address, the body, its part and item, then what `make` builds of
+  // them, through study_store::record.
+  const auto record_route = [this, &h, participant_of, condition_of_part, item_of, outcome](const char* action,
+                                                                                           auto make) {
+    h.Post(std::string(R"(/api/p/([0-9a-f]{32})/)") + action,
+           [this, participant_of, condition_of_part, item_of, outcome, make](const httplib::Request& req,
+                                                                             httplib::Response& res) {
+             const std::lock_guard lock(mutex_);
+             guarded(res, [&] {
+               const std::size_t p = participant_of(req);
+               const nlohmann::json body = body_of(req);
+               const std::size_t c = condition_of_part(p, body);
+               const std::size_t item = item_of(body);
+               outcome(res, p, store_.record(p, make(p, c, item, body)));
+             });
            });
-         });
-  h.Post(R"(/api/p/([0-9a-f]{32})/response)",
-         [this, participant_of, condition_of_part, item_of, outcome](const httplib::Request& req, httplib::Response& res) {
-           const std::lock_guard lock(mutex_);
-           guarded(res, [&] {
-             const std::size_t p = participant_of(req);
-             const nlohmann::json body = body_of(req);
-             const std::size_t c = condition_of_part(p, body);
-             const std::size_t item = item_of(body);
-             outcome(res, p, store_.record(p, ds::response{c, item, field<int>(body, "value")}));
-           });
-         });
-  h.Post(R"(/api/p/([0-9a-f]{32})/continue)",
-         [this, participant_of, condition_of_part, item_of, outcome](const httplib::Request& req, httplib::Response& res) {
-           const std::lock_guard lock(mutex_);
-           guarded(res, [&] {
-             const std::size_t p = participant_of(req);
-             const nlohmann::json body = body_of(req);
-             const std::size_t c = condition_of_part(p, body);
-             outcome(res, p, store_.record(p, ds::acknowledgement{c, item_of(body)}));
-           });
-         });
+  };
+  record_route("answer", [this](std::size_t p, std::size_t c, std::size_t item, const nlohmann::json& body) -> ds::record {
+    const auto choice = field<std::string>(body, "choice");
+    if (choice != "left" && choice != "right")
+      throw http_error{400, "choice = \"" + choice + "\" must be \"left\" or \"right\""};
+    const auto ms = field<double>(body, "response_ms");
+    // Which side A was on: the current item's, or the one stored with an answer already given.
+    bool a_on_right = false;
+    const ds::step now = store_.next(p);
+    if (now.kind == ds::step_kind::query && now.condition == c && now.item == item) a_on_right = now.a_on_right;
+    else if (const auto stored = store_.recorded_side(p, c, item)) a_on_right = *stored;
+    const int label = (choice == "left") != a_on_right ? 1 : 0;
+    return ds::answer{c, item, label, ms};
+  });
+  record_route("response", [](std::size_t, std::size_t c, std::size_t item, const nlohmann::json& body) -> ds::record {
+    return ds::response{c, item, field<int>(body, "value")};
+  });
+  record_route("continue", [](std::size_t, std::size_t c, std::size_t item, const nlohmann::json&) -> ds::record {
+    return ds::acknowledgement{c, item};
+  });
 
   // The experimenter's API.
   h.Get("/api/x/status", [this, experimenter](const httplib::Request& req, httplib::Response& res) {

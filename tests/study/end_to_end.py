@@ -12,11 +12,10 @@ import csv
 import json
 import os
 import shutil
-import signal
 import subprocess
 import sys
 
-running = []
+from processes import run_main, running
 
 
 def run(cmd, expect=0):
@@ -110,12 +109,4 @@ def main():
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    finally:
-        for p in running:
-            try:
-                os.kill(p.pid, signal.SIGKILL)
-                p.wait()
-            except ProcessLookupError:
-                pass
+    run_main(main)

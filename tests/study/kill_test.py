@@ -21,7 +21,7 @@ import subprocess
 import sys
 import time
 
-running = []
+from processes import run_main, running
 
 
 def start(cmd):
@@ -168,12 +168,4 @@ def main():
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    finally:
-        for p in running:
-            try:
-                os.kill(p.pid, signal.SIGKILL)
-                p.wait()
-            except ProcessLookupError:
-                pass
+    run_main(main)

@@ -18,7 +18,7 @@ import sys
 import urllib.error
 import urllib.request
 
-running = []
+from processes import run_main, running
 TOKEN = "0123456789abcdef0123456789abcdef"
 
 
@@ -212,12 +212,4 @@ def main():
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    finally:
-        for p in running:
-            try:
-                os.kill(p.pid, signal.SIGKILL)
-                p.wait()
-            except ProcessLookupError:
-                pass
+    run_main(main)
