@@ -14,6 +14,7 @@ option(DPB_SANITIZE "Build the test suites under AddressSanitizer and UBSan (no 
 option(DPB_WERROR "Treat warnings in dpb's own code as errors" OFF)
 option(DPB_NATIVE "Compile tests, examples and benchmarks with -march=native" OFF)
 option(DPB_WITH_STUDY "Build dpb-study, the user-study program (needs SQLite, nlohmann-json, CLI11)" ON)
+option(DPB_WITH_PYTHON "Build the Python module dpb (needs pybind11 and the Python headers; off when they are missing)" ON)
 option(DPB_FUZZ "Build only the libFuzzer targets of tests/fuzz (needs clang; see scripts/fuzz)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -53,6 +54,22 @@ endif()
 
 if(DPB_WITH_STUDY AND NOT DPB_FUZZ)
   include(cmake/study.cmake)
+endif()
+
+# The Python module: on when pybind11 and the Python headers are found (never in the sanitizer or
+# fuzz builds). Debian's interpreter is preferred to any other python3 on PATH.
+if(DPB_WITH_PYTHON AND NOT DPB_SANITIZE AND NOT DPB_FUZZ)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3.9 COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.10 CONFIG QUIET)
+  if(Python_FOUND AND pybind11_FOUND)
+    include(cmake/python.cmake)
+  else()
+    message(STATUS "dpb: the Python module is not built (pybind11 or the Python headers are missing)")
+  endif()
 endif()
 
 if(DPB_SANITIZE)
