@@ -32,13 +32,12 @@ py::array as_array(const py::handle& value, const char* name) {
   }
 }
 
-/// Whether every value of the 64-bit integer array `a` is an integer that float64 holds exactly.
+/// Whether every value of the 64-bit integer array `a` has |v| ≤ 2⁵³, so float64 holds it exactly.
 bool exact_in_double(const py::array& a) {
   if (a.size() == 0) return true;
-  constexpr double limit = 9007199254740992.0;  // 2⁵³
-  const double hi = a.attr("max")().cast<double>();
-  const double lo = a.attr("min")().cast<double>();
-  return hi <= limit && lo >= -limit;
+  constexpr std::int64_t limit = std::int64_t(1) << 53;
+  if (a.dtype().kind() == 'u') return a.attr("max")().cast<std::uint64_t>() <= std::uint64_t(limit);
+  return a.attr("max")().cast<std::int64_t>() <= limit && a.attr("min")().cast<std::int64_t>() >= -limit;
 }
 
 /// `value` as a float64 array holding exactly its values, or ValueError naming `name`.
