@@ -38,13 +38,15 @@ def answers(batch, theta_star, rng):
     return (rng.random(len(batch)) < p).astype(int)
 
 
-def main(seed=1, rounds=600, batch=10, report=print):
+def main(seed=1, rounds=600, batch=10, change=True, report=print):
+    """Runs the loop; the person changes their mind halfway when ``change`` is set. Returns the
+    learner and the person's final θ*."""
     rng = np.random.default_rng(seed)
     bandit = make_learner(rng)
     theta_star = random_unit(rng)
     report("round  cos(theta_hat, theta*)  alpha_t")
     for t in range(0, rounds, batch):
-        if t == rounds // 2:
+        if change and t == rounds // 2:
             theta_star = random_unit(rng)
             report("--- the person's preference changes at round %d ---" % t)
         queries = bandit.ask(batch)  # the top b by eq. (4); show queries.pairs[i] = (A, B)

@@ -188,7 +188,8 @@ void bind_learners(py::module_& m) {
                                auto w = out.mutable_unchecked<1>();
                                for (std::size_t i = 0; i < b.queries.size(); ++i) w(py::ssize_t(i)) = b.queries[i].index;
                                return out;
-                             })
+                             },
+                             "(b,) int64: each query's candidate index in the pool; -1 for a query built outside it.")
       .def_property_readonly("pairs",
                              [](const batch& b) {
                                py::array_t<std::int64_t> out({py::ssize_t(b.queries.size()), py::ssize_t(2)});
@@ -199,7 +200,8 @@ void bind_learners(py::module_& m) {
                                  w(py::ssize_t(i), 1) = p ? p->b : -1;
                                }
                                return out;
-                             })
+                             },
+                             "(b, 2) int64: the trajectories (A, B) of each query; -1 where the pool has no pairs.")
       .def_property_readonly("x",
                              [](const batch& b) {
                                const py::ssize_t d = b.queries.empty() ? 0 : py::ssize_t(b.queries.front().x.size());
@@ -208,12 +210,16 @@ void bind_learners(py::module_& m) {
                                for (std::size_t i = 0; i < b.queries.size(); ++i)
                                  for (py::ssize_t k = 0; k < d; ++k) w(py::ssize_t(i), k) = b.queries[i].x(k);
                                return out;
-                             })
-      .def_property_readonly("score", [](const batch& b) { return column(b, [](const dpb::query& q) { return q.score; }); })
+                             },
+                             "(b, d) float64: the query vectors X = Φ_A − Φ_B, one per row.")
+      .def_property_readonly("score", [](const batch& b) { return column(b, [](const dpb::query& q) { return q.score; }); },
+                             "(b,) float64: the value each query was ranked by (DPB: eq. (4), exploit + explore).")
       .def_property_readonly("exploit",
-                             [](const batch& b) { return column(b, [](const dpb::query& q) { return q.exploit; }); })
+                             [](const batch& b) { return column(b, [](const dpb::query& q) { return q.exploit; }); },
+                             "(b,) float64: |Xᵀθ̂| for DPB; the score for a baseline.")
       .def_property_readonly("explore",
-                             [](const batch& b) { return column(b, [](const dpb::query& q) { return q.explore; }); })
+                             [](const batch& b) { return column(b, [](const dpb::query& q) { return q.explore; }); },
+                             "(b,) float64: α_t ‖X‖_{V_t⁻¹} for DPB; 0 for a baseline.")
       .def("__repr__", [](const batch& b) { return "<dpb.Batch of " + std::to_string(b.queries.size()) + " queries>"; });
 
   py::class_<learner_object>(m, "Learner", learner_doc)
