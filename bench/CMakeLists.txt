@@ -23,3 +23,7 @@ if(TARGET dpb_study_tool)
   add_executable(bench_study_latency study_latency.cpp)
   target_link_libraries(bench_study_latency PRIVATE dpb_study_tool dpb_warnings)
 endif()
+
+# The Python module's cost per call: the C++ side of bench/python_overhead.py.
+add_executable(bench_python_calls python_calls.cpp)
+target_link_libraries(bench_python_calls PRIVATE dpb::dpb dpb::driver dpb_warnings)
