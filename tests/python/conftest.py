@@ -8,8 +8,10 @@ import pytest
 
 
 def pytest_report_header(config):
-    import dpb
-
+    try:
+        import dpb
+    except ImportError as e:
+        return "dpb: not importable (%s)" % e
     return "dpb %s from %s" % (dpb.__version__, os.path.dirname(dpb.__file__))
 
 
