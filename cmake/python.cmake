@@ -23,6 +23,8 @@ pybind11_add_module(dpb_python MODULE ${dpb_python_sources})
 set_target_properties(dpb_python PROPERTIES OUTPUT_NAME _dpb
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/python/dpb)
 target_include_directories(dpb_python PRIVATE ${dpb_python_root})
+# pybind11 links Release modules with -flto; let the link-time optimiser use the machine's cores.
+target_link_options(dpb_python PRIVATE $<$<CONFIG:Release>:-flto=auto>)
 target_link_libraries(dpb_python PRIVATE dpb::dpb dpb::driver dpb_warnings)
 target_compile_definitions(dpb_python PRIVATE DPB_PYTHON_VERSION="${PROJECT_VERSION}")
 if(TARGET dpb::tosser)
