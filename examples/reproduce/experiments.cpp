@@ -68,7 +68,10 @@ dpb::random_walk_metropolis walk(const settings& s) { return dpb::random_walk_me
 constexpr algorithm table[] = {
     {"DPB",
      [](const cell_inputs& c) {
-       dpb::paper_dpb l = dpb::make_paper_dpb(c.env.pool, c.s.dpb);
+       dpb::paper_dpb_settings settings = c.s.dpb;
+       if (c.s.fid.random_first_batch) settings.first_batch_seed = c.learner_seed;
+       settings.normalise_theta = c.s.fid.normalise_theta;
+       dpb::paper_dpb l = dpb::make_paper_dpb(c.env.pool, settings);
        return run(l, c);
      }},
 #ifdef DPB_REPRODUCE_BASELINES
@@ -94,7 +97,9 @@ constexpr algorithm table[] = {
      }},
     {"MaxRegret",
      [](const cell_inputs& c) {
-       dpb::max_regret_learner l(c.env.pool, c.learner_seed, dpb::max_regret{}, dpb::top_b{}, walk(c.s));
+       const dpb::max_regret objective{c.s.fid.published_max_regret ? dpb::regret_scale::published_ratio
+                                                                     : dpb::regret_scale::reward_range};
+       dpb::max_regret_learner l(c.env.pool, c.learner_seed, objective, dpb::top_b{}, walk(c.s));
        return run(l, c);
      }},
     {"Random",
@@ -146,8 +151,15 @@ scenario_instance make_scenario(const experiment& e, std::uint64_t seed, const s
     return dpb::sim::static_scenario(smooth.points().front(), smooth.rounds());
   }
   std::mt19937_64 rng(dpb::sim::derive_seed("abrupt/" + e.env, seed));
-  const std::size_t c1 = scaled_rounds(s, 100), c2 = scaled_rounds(s, 200), t = scaled_rounds(s, 300);
-  return dpb::sim::abrupt_scenario::random(d, rng, abrupt_jumps, {c1, c2}, t);
+  const std::size_t c1 = scaled_rounds(s, 100), c2 = scaled_rounds(s, 200);
+  if (s.fid.official_abrupt) {
+    // The published Figure 3 run: the first three points of the smooth walk (ten points from θ₁*
+    // to θ₂*), changing after rounds 100 and 200 and held to round 400.
+    const auto walk = dpb::sim::smooth_scenario::random(d, rng, 10, 1, 1);
+    const std::vector<Eigen::VectorXd> thetas(walk.points().begin(), walk.points().begin() + 3);
+    return dpb::sim::abrupt_scenario(thetas, {c1, c2}, scaled_rounds(s, 400));
+  }
+  return dpb::sim::abrupt_scenario::random(d, rng, abrupt_jumps, {c1, c2}, scaled_rounds(s, 300));
 }
 
 std::vector<std::size_t> change_points(const scenario_instance& sc) {

@@ -24,7 +24,7 @@ fs::path experiment_dir(const experiment& e, const settings& s) { return s.out /
 void write_curves(const fs::path& file, const std::vector<dpb::sim::curve>& curves) {
   std::ofstream out(file);
   out << "# round cosine_mean cosine_std simple_regret_mean simple_regret_std cumulative_regret_mean "
-         "cumulative_regret_std; one block per algorithm\n";
+         "cumulative_regret_std linear_regret_mean linear_regret_std; one block per algorithm\n";
   for (const dpb::sim::curve& c : curves) {
     out << "# " << c.algorithm << '\n';
     for (std::size_t i = 0; i < c.rounds.size(); ++i) {
@@ -81,7 +81,9 @@ bool plot_figure(const fs::path& png, const std::vector<const experiment_result*
   const std::array<const char*, 8> colours{"#d62728", "#1f77b4", "#2ca02c", "#9467bd",
                                            "#ff7f0e", "#8c564b", "#7f7f7f", "#17becf"};
   const std::array<const char*, 3> metric{"m_CS (cosine similarity)", "m_SR (simple regret)",
-                                          "m_CR (cumulative regret)"};
+                                          s.fid.linear_regret ? "m_CR (cumulative linear regret)" : "m_CR (cumulative regret)"};
+  // The curves.dat column pair of each panel: m_CS, m_SR, and the m_CR the profile reports.
+  const std::array<std::size_t, 3> column{0, 1, s.fid.linear_regret ? std::size_t(3) : std::size_t(2)};
   fs::path script = png;
   script.replace_extension(".gp");
   {
@@ -104,7 +106,7 @@ bool plot_figure(const fs::path& png, const std::vector<const experiment_result*
         gp << "plot ";
         // Bands first, then the lines last to first, so DPB (first) is drawn on top; `key invert`
         // lists them in the given order again.
-        const std::size_t mean = 2 + 2 * m, sd = mean + 1;
+        const std::size_t mean = 2 + 2 * column[m], sd = mean + 1;
         const std::string file = gnuplot_quote(fs::absolute(experiment_dir(r->e, s) / "curves.dat").string());
         const std::size_t n = r->curves.size();
         for (std::size_t a = 0; a < n; ++a)

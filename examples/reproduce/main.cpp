@@ -9,7 +9,7 @@
 // six baselines against a simulated person whose θ*_t follows the figure's scenario — in
 // parallel, keeps each finished cell on disk (an interrupted run resumes where it stopped), and
 // writes under --out (default results/):
-//   <figure>/<env>/rounds.csv    algorithm,seed,round,cosine,simple_regret,cumulative_regret
+//   <figure>/<env>/rounds.csv    algorithm,seed,round,cosine,simple_regret,cumulative_regret,linear_regret
 //   <figure>/<env>/summary.csv   algorithm,metric,mean,std,p_welch,p_paired,p_bonferroni
 //   <figure>.png                 columns m_CS, m_SR, m_CR against rounds (mean ± 0.5 std)
 //   REPORT.md                    the figures, the tables, the settings, and the paper's claims
@@ -112,12 +112,49 @@ int main(int argc, char** argv) {
                "Smoke configuration: 3 seeds, pools of 2,000 / 2,000 / 400 trajectories, schedules scaled by 0.2 "
                "(smooth 78 rounds, abrupt changes at 20 and 40 of 60), baselines with M = 50, burn-in 200, thin 10; "
                "writes to results/quick/ unless --out is given");
+  // Paper text or published code (docs/reproduction.md, "Paper, published code and dpb").
+  std::string profile = "paper", first_batch, regret, abrupt, max_regret, tosser_model;
+  bool normalise = false;
+  app.add_option("--profile", profile,
+                 "paper: follow the paper's text (the default); official: do what the published experiment code "
+                 "does at every point where the two differ (the flags below, each of which overrides it); writes to "
+                 "results/official/ unless --out is given")
+      ->check(CLI::IsMember({"paper", "official"}))->capture_default_str();
+  app.add_option("--first-batch", first_batch, "DPB's first batch: eq4 (eq. (4) at theta = 0) or random (as the baselines')")
+      ->check(CLI::IsMember({"eq4", "random"}));
+  auto* normalise_flag = app.add_flag("--normalise-theta,!--no-normalise-theta", normalise,
+               "Rescale DPB's theta-hat to unit norm after every solve of eq. (5), as the published code does");
+  app.add_option("--regret", regret,
+                 "The m_CR of the tables and figures: eq6 (the regret of eq. (6), with mu) or linear (reward "
+                 "differences, the published code's); the cell files keep both")
+      ->check(CLI::IsMember({"eq6", "linear"}));
+  app.add_option("--abrupt", abrupt,
+                 "Figure 3's schedule: paper (300 rounds, jumps 1.267 and 1.775) or official (the published run: "
+                 "400 rounds, three consecutive points of the smooth walk)")
+      ->check(CLI::IsMember({"paper", "official"}));
+  app.add_option("--max-regret", max_regret,
+                 "Max Regret's objective: regret (1 - R, on the reward range) or ratio (R(m,n) + R(n,m), the "
+                 "published code's)")
+      ->check(CLI::IsMember({"regret", "ratio"}));
+  app.add_option("--tosser-model", tosser_model,
+                 "Tosser's MuJoCo model: dpb (our own) or published (the published model's physical parameters)")
+      ->check(CLI::IsMember({"dpb", "published"}));
   app.add_flag("!--no-progress", s.progress, "No progress bars");
   app.add_flag("!--no-plots", s.plots, "Do not run gnuplot");
   CLI11_PARSE(app, argc, argv);
 
   try {
     const bool out_given = app.count("--out") > 0;
+    const bool official = profile == "official";
+    s.fid = {official, official, official, official, official, official};
+    if (!first_batch.empty()) s.fid.random_first_batch = first_batch == "random";
+    if (normalise_flag->count() > 0) s.fid.normalise_theta = normalise;
+    if (!regret.empty()) s.fid.linear_regret = regret == "linear";
+    if (!abrupt.empty()) s.fid.official_abrupt = abrupt == "official";
+    if (!max_regret.empty()) s.fid.published_max_regret = max_regret == "ratio";
+    if (!tosser_model.empty()) s.fid.published_tosser = tosser_model == "published";
+    const std::string profile_dir = reproduce::profile_name(s.fid) == "paper" ? "" : reproduce::profile_name(s.fid);
+    if (!out_given && !profile_dir.empty()) s.out = "results/" + profile_dir;
     if (s.quick) {
       if (!app.count("--seeds")) s.seeds = 3;
       s.driver_trajectories = s.tosser_trajectories = 2000;
@@ -126,7 +163,7 @@ int main(int argc, char** argv) {
       if (!app.count("--samples")) s.samples = 50;
       if (!app.count("--burn-in")) s.burn_in = 200;
       if (!app.count("--thin")) s.thin = 10;
-      if (!out_given) s.out = "results/quick";
+      if (!out_given) s.out = profile_dir.empty() ? "results/quick" : "results/quick-" + profile_dir;
     }
     if (!figures.empty()) {
       s.figures.clear();
@@ -183,7 +220,8 @@ int main(int argc, char** argv) {
         for (unsigned seed = 0; seed < s.seeds; ++seed) {
           const auto& env = environments.at(e.env);
           cells.push_back({e.figure, e.env, a, seed, reproduce::fingerprint(s, a, env.set_name) +
-                                                         " scenario=" + e.scenario});
+                                                         " scenario=" + e.scenario +
+                                                         (e.scenario == "abrupt" && s.fid.official_abrupt ? "/official" : "")});
         }
     std::map<std::string, std::string> scenario_of;
     for (const auto& e : experiments) scenario_of[e.figure + "/" + e.env] = e.scenario;
@@ -244,7 +282,7 @@ int main(int argc, char** argv) {
         const dpb::sim::round_bands& last = c.rounds.back();
         std::cout << "  " << std::left << std::setw(12) << c.algorithm << std::right << " m_CS "
                   << num(last.cosine.mean) << "  m_SR " << num(last.simple_regret.mean) << "  m_CR "
-                  << num(last.cumulative_regret.mean, 2) << '\n';
+                  << num((s.fid.linear_regret ? last.linear_regret : last.cumulative_regret).mean, 2) << '\n';
       }
     }
     std::cout << "total " << num(seconds, 1) << " s\n";

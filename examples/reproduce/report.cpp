@@ -101,6 +101,7 @@ std::string best_baseline(const experiment_result& r, const std::string& metric)
 void write_report(const std::filesystem::path& file, const settings& s, const std::vector<experiment_result>& results,
                   const std::map<std::string, bool>& plotted, double seconds) {
   std::ofstream md(file);
+  const std::string cr_metric = regret_metric(s.fid);  // the column shown as m_CR
   md << "# Reproduction of the simulation results (§7, Figures 2–4)\n\n"
      << "Kim, Lee, Kim, Lee, *Time-Varying Preference Bandits for Robot Behavior Personalization*, "
         "Appl. Sci. 2024. Written by `examples/reproduce/`; docs/reproduction.md explains the set-up.\n\n";
@@ -123,7 +124,13 @@ void write_report(const std::filesystem::path& file, const settings& s, const st
      << "| pools | Driver " << s.driver_trajectories << ", Tosser " << s.tosser_trajectories << ", Avoiding "
      << s.avoiding_trajectories << " trajectories (pair i = i vs i + N/2), set seed " << s.pool_seed << " |\n"
      << "| simulated person | answers A with probability μ(Xᵀθ*_t), logistic μ |\n"
-     << "| code | source hash " << source_hash() << " (examples/reproduce_source_hash.cmake) |\n\n";
+     << "| code | source hash " << source_hash() << " (examples/reproduce_source_hash.cmake) |\n"
+     << "| profile | " << profile_name(s.fid) << ": DPB's first batch "
+     << (s.fid.random_first_batch ? "random" : "by eq. (4)") << "; θ̂ " << (s.fid.normalise_theta ? "rescaled to unit norm" : "as eq. (5) gives it")
+     << "; m_CR " << (s.fid.linear_regret ? "of the linear regret |X*ᵀθ*| − |Xᵀθ*|" : "of eq. (6)") << "; Figure 3 "
+     << (s.fid.official_abrupt ? "the published schedule" : "the paper's jumps") << "; Max Regret "
+     << (s.fid.published_max_regret ? "R(m,n) + R(n,m)" : "the regret 1 − R") << "; Tosser "
+     << (s.fid.published_tosser ? "the published model" : "dpb's model") << " (docs/reproduction.md, \"Paper, published code and dpb\") |\n\n";
 
   // At a glance: DPB and the best baseline of each metric at the last round.
   md << "## At a glance (last round, mean over seeds)\n\n"
@@ -131,11 +138,11 @@ void write_report(const std::filesystem::path& file, const settings& s, const st
      << "|---|---|---|---|---|---|---|\n";
   for (const auto& r : results) {
     md << "| " << r.e.figure << " " << r.title << " (" << r.e.scenario << ")";
-    for (const std::string metric : {"cosine", "simple_regret", "cumulative_regret"}) {
+    for (const std::string& metric : {std::string("cosine"), std::string("simple_regret"), cr_metric}) {
       const auto* d = find_row(r, "DPB", metric);
       const std::string b = best_baseline(r, metric);
       const auto* br = b.empty() ? nullptr : find_row(r, b, metric);
-      const int digits = metric == "cumulative_regret" ? 2 : 3;
+      const int digits = metric == cr_metric ? 2 : 3;
       md << " | " << (d ? num(d->mean, digits) : std::string("–")) << " | "
          << (br ? b + " " + num(br->mean, digits) + " (p_B = " + pvalue(br->p_bonferroni) + ")" : std::string("–"));
     }
@@ -178,7 +185,7 @@ void write_report(const std::filesystem::path& file, const settings& s, const st
     for (const auto& c : r.curves) {
       const auto* cs = find_row(r, c.algorithm, "cosine");
       const auto* sr = find_row(r, c.algorithm, "simple_regret");
-      const auto* cr = find_row(r, c.algorithm, "cumulative_regret");
+      const auto* cr = find_row(r, c.algorithm, cr_metric);
       md << "| " << c.algorithm << " | " << num(cs->mean) << " ± " << num(cs->std_dev) << " | " << num(sr->mean)
          << " ± " << num(sr->std_dev) << " | " << num(cr->mean, 2) << " ± " << num(cr->std_dev, 2) << " | "
          << pvalue(cs->p_bonferroni) << " | " << pvalue(sr->p_bonferroni) << " | " << pvalue(cr->p_bonferroni)
@@ -196,9 +203,9 @@ void write_report(const std::filesystem::path& file, const settings& s, const st
   for (const auto& r : results) {
     if (!has(r, "DPB") || r.curves.size() < 2) continue;
     const std::string where = r.e.figure + " (" + r.title + ", " + r.e.scenario + ")";
-    const auto* dpb_cr = find_row(r, "DPB", "cumulative_regret");
-    const std::string bcr = best_baseline(r, "cumulative_regret");
-    const auto* b_cr = find_row(r, bcr, "cumulative_regret");
+    const auto* dpb_cr = find_row(r, "DPB", cr_metric);
+    const std::string bcr = best_baseline(r, cr_metric);
+    const auto* b_cr = find_row(r, bcr, cr_metric);
     if (r.e.scenario != "static") {
       const bool lowest = dpb_cr->mean < b_cr->mean;
       md << "- **" << where << " — \"DPB has the lowest m_CR\"**: " << (lowest ? "agrees" : "does not agree")

@@ -16,6 +16,14 @@ std::size_t scaled_rounds(const settings& s, std::size_t r) {
 
 std::string_view source_hash() { return DPB_REPRODUCE_SOURCE_HASH; }
 
+std::string profile_name(const fidelity& f) {
+  const bool all = f.random_first_batch && f.normalise_theta && f.linear_regret && f.official_abrupt &&
+                   f.published_max_regret && f.published_tosser;
+  const bool none = !f.random_first_batch && !f.normalise_theta && !f.linear_regret && !f.official_abrupt &&
+                    !f.published_max_regret && !f.published_tosser;
+  return all ? "official" : none ? "paper" : "custom";
+}
+
 std::string fingerprint(const settings& s, const std::string& algorithm, const std::string& set_name) {
   std::ostringstream f;
   f.precision(17);  // the style of every fingerprint so far (dpb::detail::message's)
@@ -23,9 +31,11 @@ std::string fingerprint(const settings& s, const std::string& algorithm, const s
     << " schedule=" << s.schedule_scale << " set=" << set_name;
   if (algorithm == "DPB")
     f << " gamma=" << s.dpb.gamma << " lambda=" << s.dpb.lambda << " delta=" << s.dpb.delta << " S=" << s.dpb.S
-      << " D=" << s.dpb.D << " c_mu=" << s.dpb.c_mu << " alpha_scale=" << s.dpb.alpha_scale;
+      << " D=" << s.dpb.D << " c_mu=" << s.dpb.c_mu << " alpha_scale=" << s.dpb.alpha_scale
+      << (s.fid.random_first_batch ? " first_batch=random" : "") << (s.fid.normalise_theta ? " normalise_theta" : "");
   else
-    f << " samples=" << s.samples << " burn_in=" << s.burn_in << " thin=" << s.thin;
+    f << " samples=" << s.samples << " burn_in=" << s.burn_in << " thin=" << s.thin
+      << (algorithm == "MaxRegret" && s.fid.published_max_regret ? " objective=published_ratio" : "");
   return f.str();
 }
 

@@ -14,6 +14,24 @@
 
 namespace reproduce {
 
+/// The points where the paper's text and the published experiment code (jenior97/DPB) differ
+/// (docs/reproduction.md, "Paper, published code and dpb"). `--profile paper` (the default)
+/// follows the text, `--profile official` the code; each flag below selects one point.
+struct fidelity {
+  bool random_first_batch = false;    // --first-batch random: DPB's first batch drawn at random, as the baselines'
+  bool normalise_theta = false;       // --normalise-theta: DPB's θ̂ rescaled to unit norm after every solve
+  bool linear_regret = false;         // --regret linear: m_CR of the tables and figures sums |X*ᵀθ*| − |Xᵀθ*|
+  bool official_abrupt = false;       // --abrupt official: the published Figure 3 schedule (400 rounds, small jumps)
+  bool published_max_regret = false;  // --max-regret ratio: Max Regret maximises R(m, n) + R(n, m)
+  bool published_tosser = false;      // --tosser-model published: the published model's physical parameters
+};
+
+/// The name of the profile whose points `f` selects: "paper", "official", or "custom".
+std::string profile_name(const fidelity& f);
+
+/// The column of the cell files that the tables and figures show as m_CR.
+inline const char* regret_metric(const fidelity& f) { return f.linear_regret ? "linear_regret" : "cumulative_regret"; }
+
 /// Everything the results depend on; the flags set it, the report prints it.
 struct settings {
   std::vector<std::string> figures{"figure2", "figure3", "figure4"};
@@ -23,6 +41,7 @@ struct settings {
   std::size_t rounds = 0;  // 0: each scenario's own length
   Eigen::Index batch = 10;
   dpb::paper_dpb_settings dpb;  // the published code's values
+  fidelity fid;                 // paper text or published code, point by point
   // baselines (issue 4: the published code's values)
   Eigen::Index samples = 100;
   Eigen::Index burn_in = 1000;

@@ -35,6 +35,8 @@ inline dpb::bandit_options options_of(const bandit_spec& s) {
   o.D = s.D;
   o.c_mu = s.c_mu;
   o.exact_answers = s.exact_answers;
+  o.first_batch_seed = s.first_batch_seed;
+  o.normalise_theta = s.normalise_theta;
   return o;
 }
 

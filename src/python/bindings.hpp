@@ -22,6 +22,7 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -181,6 +182,8 @@ struct bandit_spec {
   std::optional<double> D;
   std::optional<double> c_mu;
   std::optional<std::size_t> exact_answers;
+  std::optional<std::uint64_t> first_batch_seed;
+  bool normalise_theta = false;
 };
 
 /// The compiled composition that `spec` names on `pool` (bandit_logistic.cpp, bandit_probit.cpp).

@@ -81,11 +81,11 @@ struct bandit_object : learner_object {
 
 py::tuple spec_tuple(const bandit_spec& s) {
   return py::make_tuple(s.link, s.discount, s.radius, s.gamma, s.window, s.alpha_scale, s.alpha, s.lambda, s.delta, s.S,
-                        s.D, s.c_mu, s.exact_answers);
+                        s.D, s.c_mu, s.exact_answers, s.first_batch_seed, s.normalise_theta);
 }
 
 bandit_spec spec_from(const py::tuple& t) {
-  if (t.size() != 13) throw dpb::format_error("dpb.Bandit: a pickled state with " + std::to_string(t.size()) + " settings, not 13");
+  if (t.size() != 15) throw dpb::format_error("dpb.Bandit: a pickled state with " + std::to_string(t.size()) + " settings, not 15");
   bandit_spec s;
   s.link = t[0].cast<std::string>();
   s.discount = t[1].cast<std::string>();
@@ -100,6 +100,8 @@ bandit_spec spec_from(const py::tuple& t) {
   s.D = t[10].cast<std::optional<double>>();
   s.c_mu = t[11].cast<std::optional<double>>();
   s.exact_answers = t[12].cast<std::optional<std::size_t>>();
+  s.first_batch_seed = t[13].cast<std::optional<std::uint64_t>>();
+  s.normalise_theta = t[14].cast<bool>();
   return s;
 }
 
@@ -160,6 +162,10 @@ Args:
     c_mu: c_μ of Definition 1 in α_t; default the link's smallest slope on [−S·D, S·D].
     exact_answers: how many of the newest answers eq. (5) sums one by one (older ones enter through
         a second-order model); default: until γ^age < 1e-4 (docs/theory.md).
+    first_batch_seed: when given, the first batch is b distinct random candidates drawn from this
+        seed (as the baselines' first batch), not eq. (4) at θ̂ = 0; the published code starts so.
+    normalise_theta: rescale θ̂ to unit norm after every solve (what ``theta_hat`` returns and
+        eq. (4) ranks with), as the published code does.
 
 Raises:
     dpb.InvalidArgument: a setting out of range, named with its value.
@@ -279,15 +285,16 @@ dpb.InvalidArgument for a state of other settings; on any error the learner is u
       .def(py::init([](py::object pool, std::string link, std::string discount, std::string radius,
                        std::optional<double> gamma, std::optional<std::size_t> window, std::optional<double> alpha_scale,
                        std::optional<double> alpha, double lam, double delta, double S, std::optional<double> D,
-                       std::optional<double> c_mu, std::optional<std::size_t> exact_answers) {
+                       std::optional<double> c_mu, std::optional<std::size_t> exact_answers,
+                       std::optional<std::uint64_t> first_batch_seed, bool normalise_theta) {
              return new_bandit(std::move(pool), bandit_spec{std::move(link), std::move(discount), std::move(radius), gamma,
                                                             window, alpha_scale, alpha, lam, delta, S, D, c_mu,
-                                                            exact_answers});
+                                                            exact_answers, first_batch_seed, normalise_theta});
            }),
            "pool"_a, py::kw_only(), "link"_a = "logistic", "discount"_a = "geometric", "radius"_a = "theorem1",
            "gamma"_a = py::none(), "window"_a = py::none(), "alpha_scale"_a = py::none(), "alpha"_a = py::none(),
            "lam"_a = 1.0, "delta"_a = 0.7, "S"_a = 1.0, "D"_a = py::none(), "c_mu"_a = py::none(),
-           "exact_answers"_a = py::none())
+           "exact_answers"_a = py::none(), "first_batch_seed"_a = py::none(), "normalise_theta"_a = false)
       .def_property_readonly(
           "alpha", [](bandit_object& self) { return without_gil(*self.impl, [&](learner&) { return self.bandit().alpha(); }); },
           "α_t, the width of eq. (4) at the current round (the radius's value, scaled).")
@@ -315,7 +322,8 @@ dpb.InvalidArgument for a state of other settings; on any error the learner is u
             return py::dict("link"_a = s.link, "discount"_a = s.discount, "radius"_a = s.radius, "gamma"_a = s.gamma,
                             "window"_a = s.window, "alpha_scale"_a = s.alpha_scale, "alpha"_a = s.alpha, "lam"_a = s.lambda,
                             "delta"_a = s.delta, "S"_a = s.S, "D"_a = s.D, "c_mu"_a = s.c_mu,
-                            "exact_answers"_a = s.exact_answers);
+                            "exact_answers"_a = s.exact_answers, "first_batch_seed"_a = s.first_batch_seed,
+                            "normalise_theta"_a = s.normalise_theta);
           },
           "The constructor's keyword arguments, as given (None where a default applies).")
       .def(py::pickle(

@@ -64,19 +64,22 @@ any_scenario scenario_from(const py::handle& s) {
 py::dict records_dict(const std::vector<dpb::sim::round_record>& records) {
   const auto n = py::ssize_t(records.size());
   py::array_t<std::int64_t> round(n);
-  py::array_t<double> cosine(n), simple(n), cumulative(n);
+  py::array_t<double> cosine(n), simple(n), cumulative(n), linear(n);
   auto r = round.mutable_unchecked<1>();
   auto c = cosine.mutable_unchecked<1>();
   auto s = simple.mutable_unchecked<1>();
   auto q = cumulative.mutable_unchecked<1>();
+  auto l = linear.mutable_unchecked<1>();
   for (py::ssize_t i = 0; i < n; ++i) {
     const auto& x = records[std::size_t(i)];
     r(i) = std::int64_t(x.round);
     c(i) = x.cosine;
     s(i) = x.simple_regret;
     q(i) = x.cumulative_regret;
+    l(i) = x.linear_regret;
   }
-  return py::dict("round"_a = round, "cosine"_a = cosine, "simple_regret"_a = simple, "cumulative_regret"_a = cumulative);
+  return py::dict("round"_a = round, "cosine"_a = cosine, "simple_regret"_a = simple, "cumulative_regret"_a = cumulative,
+                  "linear_regret"_a = linear);
 }
 
 constexpr const char* run_doc = R"doc(Runs a learner for T rounds against a simulated person, as the paper's experiments do.
@@ -99,7 +102,8 @@ Args:
 
 Returns:
     dict of NumPy arrays of length T: 'round', 'cosine', 'simple_regret', 'cumulative_regret'
-    (``pandas.DataFrame(result)`` makes a table of it).
+    (m_CR of eq. (6)) and 'linear_regret' (the same sum of |X*ᵀθ*| − |Xᵀθ*|, the m_CR of the
+    published experiment code); ``pandas.DataFrame(result)`` makes a table of it.
 )doc";
 
 }  // namespace

@@ -318,6 +318,34 @@ TEST_CASE("max regret: hand-computed objectives with the reward-range scale", "[
   }
 }
 
+TEST_CASE("max regret: the published code's objective, the sum of the plain reward ratios", "[baselines][acquisition]") {
+  const max_regret_problem problem;
+  std::mt19937_64 rng{1};
+  const auto s = dpb::max_regret{dpb::regret_scale::published_ratio}.score(problem.pool, problem.post, 2, rng);
+  // p_m p_n (R(m, n) + R(n, m)) with R(m, n) = r_m(ξ_n) / r_m(ξ_m); every sample's optimum is
+  // non-zero (w4's is −0.2), so all six pairs count:
+  //   {ξ0, ξ1}: ½ (0/1 + 0/1)                     = 0
+  //   {ξ0, ξ2}: 1 (0.6/1 + 0.6/0.84)              = 0.6 + 5/7
+  //   {ξ0, ξ3}: ¼ (0.2/1 + (−0.6)/(−0.2))         = ¼ · 3.2 = 0.8
+  //   {ξ1, ξ2}: ½ (0.6/1 + 0.8/0.84)              = ½ (0.6 + 20/21)
+  //   {ξ1, ξ3}: ⅛ (0.1/1 + (−0.8)/(−0.2))         = ⅛ · 4.1 = 0.5125
+  //   {ξ2, ξ3}: ¼ (0.2/0.84 + (−0.84)/(−0.2))     = ¼ (5/21 + 4.2)
+  REQUIRE(s.score.size() == 6);
+  const std::vector<std::pair<dpb::trajectory_pair, double>> expected = {
+      {{0, 1}, 0.0},
+      {{0, 2}, 0.6 + 5.0 / 7.0},
+      {{0, 3}, 0.8},
+      {{1, 2}, 0.5 * (0.6 + 20.0 / 21.0)},
+      {{1, 3}, 0.5125},
+      {{2, 3}, 0.25 * (5.0 / 21.0 + 4.2)}};
+  for (Eigen::Index j = 0; j < 6; ++j) {
+    CAPTURE(j);
+    REQUIRE(s.pair[std::size_t(j)].has_value());
+    CHECK(*s.pair[std::size_t(j)] == expected[std::size_t(j)].first);  // std::map order of the pairs
+    CHECK(s.score(j) == Approx(expected[std::size_t(j)].second).margin(1e-13));
+  }
+}
+
 TEST_CASE("max regret: own-optimum scale leaves out samples whose optimum has reward <= 0", "[baselines][acquisition]") {
   const max_regret_problem problem;
   std::mt19937_64 rng{1};

@@ -17,7 +17,7 @@ namespace {
 
 struct row {
   std::size_t round = 0;
-  double cosine = 0.0, simple_regret = 0.0, cumulative_regret = 0.0;
+  double cosine = 0.0, simple_regret = 0.0, cumulative_regret = 0.0, linear_regret = 0.0;
 };
 
 /// A scratch directory of this process, removed at exit.

@@ -114,6 +114,12 @@ int main() {
 
   run("paper_dpb", dpb::make_paper_dpb(pool), true);
   {
+    dpb::paper_dpb_settings official;
+    official.first_batch_seed = 77;
+    official.normalise_theta = true;
+    run("paper_dpb_official", dpb::make_paper_dpb(pool, official), false);
+  }
+  {
     using bandit = dpb::preference_bandit<dpb::probit_link, dpb::no_discount, dpb::constant_radius, dpb::fixed_pool>;
     run("probit_none_constant_fixed", bandit(dpb::fixed_pool(pool.candidates()), {}, dpb::constant_radius{0.8}), false);
   }

@@ -28,6 +28,8 @@ def learners(phi):
     pool = dpb.PairPool.halves(phi)
     return {
         "paper_dpb": dpb.paper_dpb(pool),
+        "paper_dpb_official": dpb.Bandit(pool, gamma=0.99, alpha_scale=0.5, lam=1.0, delta=0.7, S=1.0, D=1.4, c_mu=0.2,
+                                         first_batch_seed=77, normalise_theta=True),
         "probit_none_constant_fixed": dpb.Bandit(dpb.FixedPool(pool.candidates), link="probit", discount="none",
                                                  radius="constant", alpha=0.8, delta=0.1),
         "logistic_window_theorem1": dpb.Bandit(pool, discount="sliding_window", window=7, alpha_scale=1.0,

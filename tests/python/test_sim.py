@@ -84,7 +84,8 @@ def test_metrics_against_their_formulas():
 def test_run_experiment_records_every_round(pool):
     scenario = dpb.SmoothScenario.random(4, 1, points=3, hold=5, tail=7)
     result = dpb.run_experiment(dpb.Bandit(pool), scenario, dpb.SimulatedUser(2), batch=4)
-    assert set(result) == {"round", "cosine", "simple_regret", "cumulative_regret"}
+    assert set(result) == {"round", "cosine", "simple_regret", "cumulative_regret", "linear_regret"}
+    assert np.all(np.diff(result["linear_regret"]) >= 0)
     assert result["round"].tolist() == list(range(1, 18))
     assert np.all(np.diff(result["cumulative_regret"]) >= 0)
     assert np.all(result["simple_regret"] >= 0) and np.all(np.abs(result["cosine"]) <= 1)

@@ -10,3 +10,11 @@ if(DPB_BUILD_EXAMPLES AND NOT DPB_SANITIZE)
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/reproduce_smoke -P ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_smoke.cmake)
   set_tests_properties(sim_reproduce_quick PROPERTIES LABELS sim)
 endif()
+
+# The reproduction's official profile (the published code's behaviours) and one flag against it.
+if(DPB_BUILD_EXAMPLES AND NOT DPB_SANITIZE)
+  add_test(NAME sim_reproduce_profile
+           COMMAND ${CMAKE_COMMAND} -DREPRODUCE=$<TARGET_FILE:reproduce>
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/reproduce_profile -P ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_profile.cmake)
+  set_tests_properties(sim_reproduce_profile PROPERTIES LABELS sim)
+endif()

@@ -75,7 +75,7 @@ TEST_CASE("run_experiment: every metric of every round against a brute-force rep
   const auto records = dpb::sim::run_experiment(learner, scen, user, trajectories, pool, {0, 5});
   REQUIRE(records.size() == 13);
   REQUIRE(learner.tells == 3);
-  double cumulative = 0.0;
+  double cumulative = 0.0, linear = 0.0;
   for (std::size_t s = 1; s <= 13; ++s) {
     INFO("round " << s);
     const Eigen::VectorXd& star = scen.theta(s);
@@ -86,6 +86,10 @@ TEST_CASE("run_experiment: every metric of every round against a brute-force rep
     double top = 0.0;
     for (Eigen::Index c = 0; c < pool.cols(); ++c) top = std::max(top, sigmoid(std::abs(pool.col(c).dot(star))));
     cumulative += top - sigmoid(std::abs(x.dot(star)));
+    // The linear regret: the same comparison in reward units, without μ.
+    double top_reward = 0.0;
+    for (Eigen::Index c = 0; c < pool.cols(); ++c) top_reward = std::max(top_reward, std::abs(pool.col(c).dot(star)));
+    linear += top_reward - std::abs(x.dot(star));
     // The estimate after the batch holding round s: batches end at 5, 10, 13.
     const Eigen::VectorXd& hat = learner.estimates[(s - 1) / 5 + 1];
     double best_star = -1e300, best_hat = -1e300, value_of_hat_choice = 0.0;
@@ -100,6 +104,7 @@ TEST_CASE("run_experiment: every metric of every round against a brute-force rep
     CHECK(records[s - 1].cosine == Approx(hat.dot(star) / (hat.norm() * star.norm())).epsilon(1e-12));
     CHECK(records[s - 1].simple_regret == Approx(best_star - value_of_hat_choice).margin(1e-12));
     CHECK(records[s - 1].cumulative_regret == Approx(cumulative).epsilon(1e-12));
+    CHECK(records[s - 1].linear_regret == Approx(linear).epsilon(1e-12));
   }
 }
 

@@ -9,11 +9,12 @@
 
 namespace {
 
-// A run of `algorithm` whose round t (1-based) has the metrics (c[t-1], s[t-1], r[t-1]).
+// A run of `algorithm` whose round t (1-based) has the metrics (c[t-1], s[t-1], r[t-1]), and a
+// linear regret of 10·r[t-1].
 dpb::sim::run_result run(const std::string& algorithm, std::uint64_t seed, const std::vector<double>& c,
                          const std::vector<double>& s, const std::vector<double>& r) {
   dpb::sim::run_result out{algorithm, seed, {}};
-  for (std::size_t t = 0; t < c.size(); ++t) out.records.push_back({t + 1, c[t], s[t], r[t]});
+  for (std::size_t t = 0; t < c.size(); ++t) out.records.push_back({t + 1, c[t], s[t], r[t], 10 * r[t]});
   return out;
 }
 
@@ -57,6 +58,9 @@ TEST_CASE("curves: mean and sample std over seeds of every metric at every round
   CHECK(&(first.*dpb::sim::metric_bands[0]) == &first.cosine);
   CHECK(&(first.*dpb::sim::metric_bands[1]) == &first.simple_regret);
   CHECK(&(first.*dpb::sim::metric_bands[2]) == &first.cumulative_regret);
+  CHECK(&(first.*dpb::sim::metric_bands[3]) == &first.linear_regret);
+  CHECK(first.linear_regret.mean == Approx(30.0).epsilon(1e-15));
+  CHECK(first.linear_regret.std_dev == Approx(20.0).epsilon(1e-15));
 }
 
 TEST_CASE("curves: runs of one algorithm with different lengths are rejected", "[sim][results]") {

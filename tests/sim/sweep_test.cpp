@@ -99,7 +99,7 @@ TEST_CASE("run_sweep: identical results for 1 and 2 threads, shards, and after a
   const auto r1 = dpb::sim::run_sweep(std::span<const dpb::sim::cell>(s.cells), fn, one);
   CHECK(r1.computed == 6);
   const std::string reference = s.rounds_csv(one.directory);
-  CHECK(first_line(one.directory / "rounds.csv") == "algorithm,seed,round,cosine,simple_regret,cumulative_regret");
+  CHECK(first_line(one.directory / "rounds.csv") == "algorithm,seed,round,cosine,simple_regret,cumulative_regret,linear_regret");
   // 6 runs × 40 rounds + the header.
   CHECK(std::count(reference.begin(), reference.end(), '\n') == 6 * 40 + 1);
 
@@ -149,7 +149,7 @@ TEST_CASE("run_sweep: identical results for 1 and 2 threads, shards, and after a
 TEST_CASE("load_cell: stale, truncated or corrupt cells are computed again", "[sim][sweep]") {
   const fs::path dir = scratch("stale");
   dpb::sim::cell c{"f", "e", "A", 3, "settings 1"};
-  const std::vector<dpb::sim::round_record> records{{1, 0.5, 0.25, 0.125}, {2, 0.75, 0.0, 0.25}};
+  const std::vector<dpb::sim::round_record> records{{1, 0.5, 0.25, 0.125, 0.5}, {2, 0.75, 0.0, 0.25, 1.0}};
   dpb::sim::save_cell(dir, c, records);
   REQUIRE(dpb::sim::load_cell(dir, c) == records);
   CHECK(dpb::sim::cell_file(dir, c) == dir / "f" / "e" / "cells" / "A-seed3.csv");
@@ -201,13 +201,13 @@ TEST_CASE("summary.csv: header, statistics against the reference, Bonferroni", "
   std::vector<dpb::sim::run_result> runs;
   const double ref_cr[] = {1.0, 2.0, 3.0}, b_cr[] = {2.0, 4.0, 6.5}, c_cr[] = {1.5, 2.0, 3.5};
   for (std::uint64_t s = 0; s < 3; ++s) {
-    runs.push_back({"DPB", s, {{1, 0.0, 1.0, 0.0}, {2, 0.75, 0.1, ref_cr[s]}}});
-    runs.push_back({"B", s, {{1, 0.0, 1.0, 0.0}, {2, 0.5, 0.3, b_cr[s]}}});
-    runs.push_back({"C", s, {{1, 0.0, 1.0, 0.0}, {2, 0.7 + 0.1 * s, 0.2, c_cr[s]}}});
+    runs.push_back({"DPB", s, {{1, 0.0, 1.0, 0.0, 0.0}, {2, 0.75, 0.1, ref_cr[s], 2 * ref_cr[s]}}});
+    runs.push_back({"B", s, {{1, 0.0, 1.0, 0.0, 0.0}, {2, 0.5, 0.3, b_cr[s], 2 * b_cr[s]}}});
+    runs.push_back({"C", s, {{1, 0.0, 1.0, 0.0, 0.0}, {2, 0.7 + 0.1 * s, 0.2, c_cr[s], 2 * c_cr[s]}}});
   }
   const auto rows = dpb::sim::summarize(runs, "DPB");
-  REQUIRE(rows.size() == 9);
-  const auto& b = rows[7];  // metrics in order cosine, simple_regret, cumulative_regret; algorithms DPB, B, C
+  REQUIRE(rows.size() == 12);
+  const auto& b = rows[7];  // metrics in order cosine, simple_regret, cumulative_regret, linear_regret; algorithms DPB, B, C
   REQUIRE(b.algorithm == "B");
   REQUIRE(b.metric == "cumulative_regret");
   // B: {2, 4, 6.5}: mean 25/6, deviations −13/6, −1/6, 14/6: Σ² = (169 + 1 + 196)/36 = 366/36, s² = 183/36.
@@ -245,18 +245,18 @@ TEST_CASE("save_cell: the documented line layout, byte for byte", "[sim][sweep]"
   const fs::path dir = scratch("layout");
   const dpb::sim::cell c{"f", "e", "A", 3, "settings 1"};
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  const std::vector<dpb::sim::round_record> records{{1, 0.5, 0.25, 0.125}, {2, -0.0, 1e-300, 0.1}, {3, nan, 2.0, 3.0}};
+  const std::vector<dpb::sim::round_record> records{{1, 0.5, 0.25, 0.125, 0.75}, {2, -0.0, 1e-300, 0.1, 2.5}, {3, nan, 2.0, 3.0, nan}};
   dpb::sim::save_cell(dir, c, records);
   // docs/formats/sweep-cells.md: magic, fingerprint, columns, one row per round (shortest
   // round-trip decimals, NaN as an empty field), the end line with the row count and the
   // FNV-1a-64 of every byte before it.
   const std::string body =
-      "# dpb sim cell v2\n"
+      "# dpb sim cell v3\n"
       "# settings 1\n"
-      "round,cosine,simple_regret,cumulative_regret\n"
-      "1,0.5,0.25,0.125\n"
-      "2,-0,1e-300,0.1\n"
-      "3,,2,3\n";
+      "round,cosine,simple_regret,cumulative_regret,linear_regret\n"
+      "1,0.5,0.25,0.125,0.75\n"
+      "2,-0,1e-300,0.1,2.5\n"
+      "3,,2,3,\n";
   CHECK(slurp(dir / "f" / "e" / "cells" / "A-seed3.csv") ==
         body + "# end 3 fnv1a64 " + dpb::detail::hex_u64(dpb::detail::fnv1a64(body)) + "\n");
   const auto back = dpb::sim::load_cell(dir, c);
@@ -271,7 +271,7 @@ TEST_CASE("save_cell: the documented line layout, byte for byte", "[sim][sweep]"
 
   // A cell file of another format version is not used.
   std::string text = slurp(dpb::sim::cell_file(dir, c));
-  text.replace(text.find("v2"), 2, "v3");
+  text.replace(text.find("v3"), 2, "v4");
   {
     std::ofstream out(dpb::sim::cell_file(dir, c), std::ios::binary | std::ios::trunc);
     out << text;
@@ -288,7 +288,7 @@ TEST_CASE("save_cell: a refusal of the file system is a filesystem_error with th
     std::ofstream blocker(dir / "f", std::ios::binary);  // a regular file where a directory should be
     blocker << 'x';
   }
-  const std::vector<dpb::sim::round_record> records{{1, 0.5, 0.25, 0.125}};
+  const std::vector<dpb::sim::round_record> records{{1, 0.5, 0.25, 0.125, 0.25}};
   try {
     dpb::sim::save_cell(dir, dpb::sim::cell{"f", "e", "A", 0, ""}, records);
     FAIL("no exception");
@@ -322,7 +322,7 @@ TEST_CASE("D10: an emptied row or a changed digit in a stored cell is damage, an
           "[sim][sweep][reliability]") {
   const fs::path dir = scratch("damage");
   const dpb::sim::cell c{"f", "e", "A", 1, "settings"};
-  const std::vector<dpb::sim::round_record> records{{1, 0.5, 0.25, 0.125}, {2, 0.75, 0.5, 0.375}};
+  const std::vector<dpb::sim::round_record> records{{1, 0.5, 0.25, 0.125, 0.25}, {2, 0.75, 0.5, 0.375, 0.75}};
   for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{{"0.75,0.5,0.375", ",,"},
                                                                                   {"0.375", "0.875"}}) {
     dpb::sim::save_cell(dir, c, records);

@@ -33,6 +33,12 @@ enum class regret_scale {
   /// ρ(m, m′) = 1 − r_m(ξ_{m′}) / r_m(ξ_m), Wilde et al.'s ratio, defined only when the sample's own
   /// optimum has reward r_m(ξ_m) > 0; samples with r_m(ξ_m) ≤ 0 take part in no pair.
   own_optimum,
+  /// ρ(m, m′) = r_m(ξ_{m′}) / r_m(ξ_m), the plain ratio, so the objective is the published experiment
+  /// code's p(w_m) p(w_{m′}) (R(m, m′) + R(m′, m)); defined when r_m(ξ_m) ≠ 0, and a sample with
+  /// r_m(ξ_m) = 0 takes part in no pair. It is largest for pairs whose optima are nearly as good
+  /// for the other sample (the least informative ones, docs/baselines.md); for comparison with
+  /// that code only.
+  published_ratio,
 };
 
 /// Max Regret. For each posterior sample w_m its optimal trajectory ξ_m = argmax_ξ w_mᵀΦ(ξ) over
@@ -106,10 +112,11 @@ class max_regret {
         scale(m) = top(m) - bottom(m);  // 0 when every trajectory ties: then no regret at all
       } else {
         scale(m) = top(m);
-        usable[static_cast<std::size_t>(m)] = top(m) > 0.0;
+        usable[static_cast<std::size_t>(m)] = scale_ == regret_scale::own_optimum ? top(m) > 0.0 : top(m) != 0.0;
       }
     }
     const auto rho = [&](Eigen::Index m, Eigen::Index other) {
+      if (scale_ == regret_scale::published_ratio) return q(m, other) / scale(m);
       return scale(m) > 0.0 ? (top(m) - q(m, other)) / scale(m) : 0.0;
     };
 

@@ -11,6 +11,8 @@
 #include <dpb/core/scaled.hpp>
 #include <dpb/core/theorem1_radius.hpp>
 
+#include <cstdint>
+#include <optional>
 #include <utility>
 
 namespace dpb {
@@ -28,6 +30,12 @@ struct paper_dpb_settings {
   double D = 1.4;            ///< D > 0, the bound ‖X‖ ≤ D in α_t
   double c_mu = 0.2;         ///< c_μ > 0 of Definition 1, in α_t
   double alpha_scale = 0.5;  ///< the width is alpha_scale · α_t: half of Theorem 1's
+  /// Two behaviours of the published experiment code that the paper's text does not describe,
+  /// off by default (docs/reproduction.md, "Paper, published code and dpb"): a random first
+  /// batch drawn from this seed (`bandit_options::first_batch_seed`), and θ̂ rescaled to unit
+  /// norm after every solve (`bandit_options::normalise_theta`).
+  std::optional<std::uint64_t> first_batch_seed = std::nullopt;
+  bool normalise_theta = false;
 };
 
 /// `paper_dpb` on `pool` with `settings` (by default the published ones: γ = 0.99, λ = 1,
@@ -45,6 +53,8 @@ inline paper_dpb make_paper_dpb(pair_pool pool, const paper_dpb_settings& settin
   options.S = settings.S;
   options.D = settings.D;
   options.c_mu = settings.c_mu;
+  options.first_batch_seed = settings.first_batch_seed;
+  options.normalise_theta = settings.normalise_theta;
   return paper_dpb(std::move(pool), geometric_discount{settings.gamma},
                    scaled<theorem1_radius>{theorem1_radius{}, settings.alpha_scale}, options);
 }

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <string_view>
@@ -31,6 +32,17 @@ struct bandit_options {
   /// discount's horizon sums every answer that carries weight. docs/theory.md bounds the effect
   /// on θ̂.
   std::optional<std::size_t> exact_answers = std::nullopt;
+  /// When set, the first batch (before any answer) is b distinct uniformly random candidates
+  /// (score 0) drawn by std::mt19937_64 from this seed, as every baseline's first batch is,
+  /// instead of eq. (4) at θ̂ = 0. The published experiment code starts DPB so; the paper's text
+  /// does not say (docs/reproduction.md, "Paper, published code and dpb").
+  std::optional<std::uint64_t> first_batch_seed = std::nullopt;
+  /// When true, θ̂ is rescaled to unit norm after every solve of eq. (5) (unless it is 0), and
+  /// that unit vector is what `theta_hat()` returns and what eq. (4) ranks with, as the published
+  /// experiment code does. The solve itself still starts from, and ages answers at, the solution
+  /// of eq. (5). m_CS and m_SR do not change with the norm; eq. (4)'s balance of |Xᵀθ̂| against
+  /// α_t ‖X‖_{V⁻¹} does.
+  bool normalise_theta = false;
 };
 
 namespace detail {

@@ -15,6 +15,7 @@
 #include <dpb/core/pair_pool.hpp>
 #include <dpb/core/query.hpp>
 #include <dpb/core/theorem1_radius.hpp>
+#include <dpb/detail/random.hpp>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -25,6 +26,7 @@
 #include <cstddef>
 #include <limits>
 #include <optional>
+#include <random>
 #include <span>
 #include <string_view>
 #include <utility>
@@ -62,7 +64,8 @@ class preference_bandit {
         D_(options_.D ? *options_.D : largest_norm(pool_.candidates())),
         c_mu_(options_.c_mu ? *options_.c_mu : link_.min_slope(options_.S * D_)),
         exact_answers_(detail::exact_window(who, discount_, options_)), history_(d_), design_(d_, options_.lambda, discount_),
-        estimator_(link_, options_.lambda, options_.S), theta_(Eigen::VectorXd::Zero(d_)) {
+        estimator_(link_, options_.lambda, options_.S), theta_(Eigen::VectorXd::Zero(d_)),
+        unit_theta_(Eigen::VectorXd::Zero(d_)) {
     if (d_ < 1 || pool_.size() < 1)
       detail::fail(who, "the pool is ", d_, "x", pool_.size(), " but must not be empty");
     detail::check_constants(who, radius_in(), link_.slope(0.0), radius_, discount_);
@@ -106,8 +109,9 @@ class preference_bandit {
 
   void tell(const query& q, int label) { tell(std::span<const query>(&q, 1), std::span<const int>(&label, 1)); }
 
-  /// θ̂_t of eq. (5); 0 before the first answer.
-  const Eigen::VectorXd& theta_hat() const noexcept { return theta_; }
+  /// θ̂_t of eq. (5) (rescaled to unit norm with `bandit_options::normalise_theta`); 0 before
+  /// the first answer.
+  const Eigen::VectorXd& theta_hat() const noexcept { return options_.normalise_theta ? unit_theta_ : theta_; }
   /// V_t = Σ_{a<t} w(a) X Xᵀ + λI.
   const Eigen::MatrixXd& design() const noexcept { return design_.matrix(); }
   /// α_t of the radius policy at the current round t.
@@ -154,6 +158,8 @@ class preference_bandit {
     ar.check("D", D_);
     ar.check("c_mu", c_mu_);
     ar.check("exact_answers", exact_answers_);
+    ar.optional_check("first_batch_seed", options_.first_batch_seed);
+    ar.optional_check("normalise_theta", options_.normalise_theta ? std::optional<bool>(true) : std::nullopt);
     ar.value("round", t_);
     ar.value("theta", theta_);
     ar.value("multiplier", multiplier_);
@@ -177,9 +183,10 @@ class preference_bandit {
     pool_.refresh();
     const Eigen::MatrixXd& x = pool_.candidates();
     if (x.rows() != d_) detail::fail(where, "the pool's candidates have ", x.rows(), " rows but d = ", d_);
+    if (options_.first_batch_seed && t_ == 0) return random_batch(x, b);
     const double a = alpha();
     if (!std::isfinite(a)) throw numerical_error(detail::message(where, "alpha_t = ", a, " at round ", t_));
-    const auto& top = ranking_.select(where, x, design_.cholesky(), theta_, a, b);
+    const auto& top = ranking_.select(where, x, design_.cholesky(), theta_hat(), a, b);
 
     std::vector<query> out;
     out.reserve(top.size());
@@ -194,6 +201,29 @@ class preference_bandit {
       out.push_back(std::move(q));
     }
     return out;
+  }
+
+  /// The first batch with `bandit_options::first_batch_seed`: b distinct uniformly random
+  /// candidates, score 0, the same for every ask before the first answer.
+  std::vector<query> random_batch(const Eigen::MatrixXd& x, Eigen::Index b) const {
+    std::mt19937_64 rng(*options_.first_batch_seed);
+    std::vector<query> out;
+    out.reserve(std::size_t(b));
+    for (const Eigen::Index j : detail::random_subset(x.cols(), b, rng)) {
+      query q;
+      q.index = j;
+      q.x = x.col(j);
+      q.pair = pool_.pair(j);
+      out.push_back(std::move(q));
+    }
+    return out;
+  }
+
+  /// θ̂ rescaled to unit norm for `bandit_options::normalise_theta` (0 stays 0).
+  void rescale() {
+    if (!options_.normalise_theta) return;
+    const double n = theta_.norm();
+    unit_theta_ = n > 0.0 ? Eigen::VectorXd(theta_ / n) : theta_;
   }
 
   static constexpr bool geometric = geometric_discount_scheme<Discount>;
@@ -239,6 +269,7 @@ class preference_bandit {
     const mle_result fit = estimator_.solve(summed_queries(), summed_labels(), weights_, start, scratch_, aged_model_);
     theta_ = fit.theta;
     multiplier_ = fit.multiplier;
+    rescale();
     keep_derivatives();
   }
 
@@ -319,6 +350,7 @@ class preference_bandit {
       l.warm_ = warm;
       l.warm_gradient_ = warm_gradient;
       l.warm_hessian_ = warm_hessian;
+      l.rescale();
     }
   };
 
@@ -374,6 +406,7 @@ class preference_bandit {
                             scratch_.residual(), ")");
       keep_derivatives();
     }
+    rescale();
   }
 
   Pool pool_;
@@ -391,6 +424,7 @@ class preference_bandit {
   design_matrix<Discount> design_;
   discounted_mle<Link> estimator_;
   Eigen::VectorXd theta_;
+  Eigen::VectorXd unit_theta_;  // θ̂ / ‖θ̂‖ with options_.normalise_theta
   double multiplier_ = 0.0;
   // The oldest aged_ answers of history_ enter eq. (5) through aged_model_ (see age_answers).
   Eigen::Index aged_ = 0;

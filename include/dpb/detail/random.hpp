@@ -5,10 +5,15 @@
 
 #include <dpb/detail/hash.hpp>
 
+#include <Eigen/Core>
+
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <random>
+#include <utility>
+#include <vector>
 
 namespace dpb::detail {
 
@@ -36,6 +41,29 @@ double standard_normal(Generator& rng) {
   const double u1 = 1.0 - uniform01(rng);  // in (0, 1], so the logarithm stays finite
   const double u2 = uniform01(rng);
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
+
+/// A uniform integer in [0, n) without modulo bias: draws above the largest multiple of n
+/// are rejected. Requires n ≥ 1.
+inline std::uint64_t uniform_index(std::mt19937_64& rng, std::uint64_t n) {
+  const std::uint64_t max = std::mt19937_64::max();
+  const std::uint64_t limit = max - (max % n + 1) % n;  // draws in [0, limit] are kept
+  std::uint64_t r = rng();
+  while (r > limit) r = rng();
+  return r % n;
+}
+
+/// `b` distinct indices of [0, n), uniformly over the ordered b-subsets (a partial Fisher–Yates
+/// shuffle). Requires 0 ≤ b ≤ n.
+inline std::vector<Eigen::Index> random_subset(Eigen::Index n, Eigen::Index b, std::mt19937_64& rng) {
+  std::vector<Eigen::Index> all(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) all[static_cast<std::size_t>(i)] = i;
+  for (Eigen::Index i = 0; i < b; ++i) {
+    const auto j = i + static_cast<Eigen::Index>(uniform_index(rng, static_cast<std::uint64_t>(n - i)));
+    std::swap(all[static_cast<std::size_t>(i)], all[static_cast<std::size_t>(j)]);
+  }
+  all.resize(static_cast<std::size_t>(b));
+  return all;
 }
 
 }  // namespace dpb::detail

@@ -21,6 +21,7 @@
 #include <cstdlib>
 #include <istream>
 #include <iterator>
+#include <optional>
 #include <ostream>
 #include <random>
 #include <sstream>
@@ -89,6 +90,14 @@ class state_writer {
   template <class T>
   void check(std::string_view key, const T& v) {
     value(key, v);
+  }
+
+  /// A setting that most learners leave unset: written only when set, so the states of those
+  /// learners are what they were before the setting existed; the reader takes a missing field
+  /// for unset.
+  template <class T>
+  void optional_check(std::string_view key, const std::optional<T>& v) {
+    if (v) value(key, *v);
   }
 
   /// A part with fields of its own (written under "key."), kept as text, or nothing to keep.
@@ -188,6 +197,29 @@ class state_reader {
                                                        " but this learner has ", prefix_, key, " = ", mine));
   }
 
+  /// Reads the field if the state has it next (else takes it as unset) and throws
+  /// dpb::invalid_argument unless it equals `mine`; see state_writer::optional_check.
+  template <class T>
+  void optional_check(std::string_view key, const std::optional<T>& mine) {
+    std::optional<T> saved;
+    if (next_is(key)) {
+      T v{};
+      value(key, v);
+      saved = v;
+    }
+    if (saved != mine) {
+      const auto text = [](const std::optional<T>& o) {
+        if (!o) return std::string("unset");
+        std::ostringstream out;
+        out.precision(17);
+        out << *o;
+        return out.str();
+      };
+      throw dpb::invalid_argument(dpb::detail::message("dpb::load", "the state has ", prefix_, key, " = ", text(saved),
+                                                       " but this learner has ", prefix_, key, " = ", text(mine)));
+    }
+  }
+
   template <class T>
   void object(std::string_view key, T& part) {
     if constexpr (detail::has_serialize<T, state_reader>) {
@@ -220,6 +252,14 @@ class state_reader {
     const std::size_t begin = at_;
     while (at_ < body_.size() && body_[at_] != ' ' && body_[at_] != '\n') ++at_;
     return body_.substr(begin, at_ - begin);
+  }
+
+  /// Whether the next field is `key` (nothing is consumed).
+  bool next_is(std::string_view key) {
+    const std::size_t at = at_;
+    const bool found = word() == prefix_ + std::string(key);
+    at_ = at;
+    return found;
   }
 
   void expect(std::string_view key) {

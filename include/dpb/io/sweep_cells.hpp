@@ -40,7 +40,8 @@ struct sweep_cell {
 };
 
 /// A row of a cell file: one round's metrics. Requires the members `round` (std::size_t, 1, 2, …)
-/// and `cosine`, `simple_regret`, `cumulative_regret` (double), and a default constructor.
+/// and `cosine`, `simple_regret`, `cumulative_regret`, `linear_regret` (double), and a default
+/// constructor.
 /// Models: dpb::sim::round_record.
 template <class R>
 concept sweep_cell_row = std::default_initializable<R> && requires(R r) {
@@ -48,13 +49,14 @@ concept sweep_cell_row = std::default_initializable<R> && requires(R r) {
   { r.cosine } -> std::same_as<double&>;
   { r.simple_regret } -> std::same_as<double&>;
   { r.cumulative_regret } -> std::same_as<double&>;
+  { r.linear_regret } -> std::same_as<double&>;
 };
 
 /// The first line of every cell file; its last word is the format version.
-inline constexpr std::string_view sweep_cell_magic = "# dpb sim cell v2";
+inline constexpr std::string_view sweep_cell_magic = "# dpb sim cell v3";
 
 /// The CSV header line of a cell file.
-inline constexpr std::string_view sweep_cell_columns = "round,cosine,simple_regret,cumulative_regret";
+inline constexpr std::string_view sweep_cell_columns = "round,cosine,simple_regret,cumulative_regret,linear_regret";
 
 /// Throws dpb::invalid_argument unless the names of `c` can be path components (non-empty, not
 /// "." or "..", without '/', '\\', ',' or a line break) and its fingerprint is one line.
@@ -100,7 +102,7 @@ void write_sweep_cell(const std::filesystem::path& directory, const sweep_cell& 
   out << sweep_cell_magic << '\n' << "# " << c.fingerprint << '\n' << sweep_cell_columns << '\n';
   for (const Row& r : rows)
     out << r.round << ',' << detail::cell_number(r.cosine) << ',' << detail::cell_number(r.simple_regret) << ','
-        << detail::cell_number(r.cumulative_regret) << '\n';
+        << detail::cell_number(r.cumulative_regret) << ',' << detail::cell_number(r.linear_regret) << '\n';
   const std::string body = out.str();
   detail::replace_file(sweep_cell_file(directory, c),
                        body + "# end " + std::to_string(rows.size()) + " fnv1a64 " +
@@ -142,23 +144,25 @@ std::optional<std::vector<Row>> read_sweep_cell(const std::filesystem::path& dir
       if (std::getline(in, line)) return reject("text after the end line");
       return rows;
     }
-    std::array<std::string_view, 4> f;
+    constexpr std::size_t fields = 5;
+    std::array<std::string_view, fields> f;
     std::string_view rest = line;
-    for (std::size_t k = 0; k < 4; ++k) {
-      const std::size_t comma = k < 3 ? rest.find(',') : rest.size();
-      if (comma == std::string_view::npos) return reject("a row has fewer than 4 fields");
+    for (std::size_t k = 0; k < fields; ++k) {
+      const std::size_t comma = k + 1 < fields ? rest.find(',') : rest.size();
+      if (comma == std::string_view::npos) return reject("a row has fewer than 5 fields");
       f[k] = rest.substr(0, comma);
-      rest = k < 3 ? rest.substr(comma + 1) : std::string_view{};
+      rest = k + 1 < fields ? rest.substr(comma + 1) : std::string_view{};
     }
     Row r;
     const auto [end, ec] = std::from_chars(f[0].data(), f[0].data() + f[0].size(), r.round);
     const auto cs = detail::parse_cell_number(f[1]), sr = detail::parse_cell_number(f[2]),
-               cr = detail::parse_cell_number(f[3]);
-    if (ec != std::errc{} || end != f[0].data() + f[0].size() || !cs || !sr || !cr || f[3].find(',') != f[3].npos)
+               cr = detail::parse_cell_number(f[3]), lr = detail::parse_cell_number(f[4]);
+    if (ec != std::errc{} || end != f[0].data() + f[0].size() || !cs || !sr || !cr || !lr || f[4].find(',') != f[4].npos)
       return reject("a row does not parse");
     r.cosine = *cs;
     r.simple_regret = *sr;
     r.cumulative_regret = *cr;
+    r.linear_regret = *lr;
     if (r.round != rows.size() + 1) return reject("rounds are not 1, 2, ...");
     rows.push_back(r);
   }

@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <concepts>
+#include <cmath>
 #include <cstddef>
 #include <span>
 #include <string_view>
@@ -23,12 +24,15 @@
 namespace dpb::sim {
 
 /// The metrics after round t (t answered queries): m_CS and m_SR of the estimate the learner holds
-/// after its last completed batch, against θ*_t; m_CR = Σ_{s ≤ t} of the regret (6) of query s.
+/// after its last completed batch, against θ*_t; m_CR = Σ_{s ≤ t} of the regret (6) of query s;
+/// and the same sum of the linear regret |X*_sᵀθ*_s| − |X_sᵀθ*_s| (reward differences, without μ),
+/// the m_CR that the published experiment code reports.
 struct round_record {
   std::size_t round = 0;
   double cosine = 0.0;
   double simple_regret = 0.0;
   double cumulative_regret = 0.0;
+  double linear_regret = 0.0;
   friend bool operator==(const round_record&, const round_record&) = default;
 };
 
@@ -89,8 +93,8 @@ std::vector<round_record> run_experiment(Learner& learner, const Scenario& scena
   std::vector<round_record> records;
   records.reserve(total);
   std::vector<int> labels;
-  std::vector<double> regrets;
-  double cumulative = 0.0;
+  std::vector<double> regrets, linear;
+  double cumulative = 0.0, cumulative_linear = 0.0;
   for (std::size_t t = 0; t < total;) {
     const auto b = static_cast<Eigen::Index>(std::min<std::size_t>(static_cast<std::size_t>(options.batch), total - t));
     const std::vector<query> queries = learner.ask(b);
@@ -98,6 +102,7 @@ std::vector<round_record> run_experiment(Learner& learner, const Scenario& scena
       dpb::detail::fail(who, "the learner returned ", queries.size(), " queries for a batch of ", b);
     labels.assign(queries.size(), 0);
     regrets.assign(queries.size(), 0.0);
+    linear.assign(queries.size(), 0.0);
     for (std::size_t i = 0; i < queries.size(); ++i) {
       if (queries[i].x.size() != d)
         dpb::detail::fail(who, "query ", i, " has size ", queries[i].x.size(), " but d = ", d);
@@ -105,6 +110,7 @@ std::vector<round_record> run_experiment(Learner& learner, const Scenario& scena
       track(theta);
       labels[i] = user.answer(queries[i].x, theta);
       regrets[i] = query_regret(query_best, queries[i].x, theta, link);
+      linear[i] = query_best - std::abs(queries[i].x.dot(theta));
     }
     learner.tell(std::span<const query>(queries), std::span<const int>(labels));
 
@@ -114,7 +120,9 @@ std::vector<round_record> run_experiment(Learner& learner, const Scenario& scena
       const Eigen::VectorXd& theta = scenario.theta(t + i + 1);
       track(theta);
       cumulative += regrets[i];
-      records.push_back({t + i + 1, cosine_similarity(theta_hat, theta), star_best - star_values(hat), cumulative});
+      cumulative_linear += linear[i];
+      records.push_back(
+          {t + i + 1, cosine_similarity(theta_hat, theta), star_best - star_values(hat), cumulative, cumulative_linear});
     }
     t += queries.size();
   }

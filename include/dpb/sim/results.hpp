@@ -31,21 +31,25 @@
 namespace dpb::sim {
 
 /// The header of results/<figure>/<env>/rounds.csv, one row per (algorithm, seed, round).
-inline constexpr std::string_view rounds_csv_header = "algorithm,seed,round,cosine,simple_regret,cumulative_regret";
+inline constexpr std::string_view rounds_csv_header = "algorithm,seed,round,cosine,simple_regret,cumulative_regret,linear_regret";
 
 /// The header of results/<figure>/<env>/summary.csv, one row per (algorithm, metric).
 inline constexpr std::string_view summary_csv_header = "algorithm,metric,mean,std,p_welch,p_paired,p_bonferroni";
 
-/// The three metrics by their column names in rounds.csv.
-inline constexpr std::array<std::string_view, 3> metric_names = {"cosine", "simple_regret", "cumulative_regret"};
+/// The metrics by their column names in rounds.csv: m_CS, m_SR, m_CR with the regret of eq. (6),
+/// and m_CR with the linear regret (`round_record::linear_regret`).
+inline constexpr std::array<std::string_view, 4> metric_names = {"cosine", "simple_regret", "cumulative_regret",
+                                                                 "linear_regret"};
 
-/// The value of metric `m` (0: cosine, 1: simple_regret, 2: cumulative_regret) of a record.
+/// The value of metric `m` (0: cosine, 1: simple_regret, 2: cumulative_regret, 3: linear_regret)
+/// of a record.
 inline double metric_value(const round_record& r, std::size_t m) {
   switch (m) {
     case 0: return r.cosine;
     case 1: return r.simple_regret;
     case 2: return r.cumulative_regret;
-    default: dpb::detail::fail("dpb::sim::metric_value", "m = ", m, " must be 0, 1 or 2");
+    case 3: return r.linear_regret;
+    default: dpb::detail::fail("dpb::sim::metric_value", "m = ", m, " must be 0, 1, 2 or 3");
   }
 }
 
@@ -71,7 +75,8 @@ inline void write_rounds_csv(const std::filesystem::path& file, const std::vecto
   for (const run_result& run : runs)
     for (const round_record& r : run.records)
       out << run.algorithm << ',' << run.seed << ',' << r.round << ',' << format_double(r.cosine) << ','
-          << format_double(r.simple_regret) << ',' << format_double(r.cumulative_regret) << '\n';
+          << format_double(r.simple_regret) << ',' << format_double(r.cumulative_regret) << ','
+          << format_double(r.linear_regret) << '\n';
   dpb::io::detail::replace_file(file, out.str(), "dpb::sim::write_rounds_csv");
 }
 
@@ -97,7 +102,7 @@ struct summary_row {
 inline std::vector<summary_row> summarize(const std::vector<run_result>& runs, std::string_view reference) {
   constexpr std::string_view who = "dpb::sim::summarize";
   std::vector<std::string> order;
-  std::map<std::string, std::map<std::uint64_t, std::array<double, 3>>> last;
+  std::map<std::string, std::map<std::uint64_t, std::array<double, metric_names.size()>>> last;
   for (const run_result& run : runs) {
     if (run.records.empty()) dpb::detail::fail(who, run.algorithm, " seed ", run.seed, " has no rounds");
     if (run.records.size() != runs.front().records.size())
@@ -105,7 +110,7 @@ inline std::vector<summary_row> summarize(const std::vector<run_result>& runs, s
                    runs.front().algorithm, " has ", runs.front().records.size());
     if (!last.contains(run.algorithm)) order.push_back(run.algorithm);
     auto& v = last[run.algorithm][run.seed];
-    for (std::size_t m = 0; m < 3; ++m) v[m] = metric_value(run.records.back(), m);
+    for (std::size_t m = 0; m < metric_names.size(); ++m) v[m] = metric_value(run.records.back(), m);
   }
   if (order.size() > 1 && !last.contains(std::string(reference)))
     dpb::detail::fail(who, "reference = ", reference, " is not among the runs");
@@ -117,7 +122,7 @@ inline std::vector<summary_row> summarize(const std::vector<run_result>& runs, s
     return v;
   };
   std::vector<summary_row> rows;
-  for (std::size_t m = 0; m < 3; ++m) {
+  for (std::size_t m = 0; m < metric_names.size(); ++m) {
     for (const std::string& algorithm : order) {
       const std::vector<double> x = values(algorithm, m);
       summary_row row{algorithm, std::string(metric_names[m]), stats::mean(x),
@@ -154,11 +159,12 @@ struct round_bands {
   band cosine;
   band simple_regret;
   band cumulative_regret;
+  band linear_regret;
 };
 
 /// The members of `round_bands` in `metric_names` order, e.g. `bands.*metric_bands[m]`.
-inline constexpr std::array<band round_bands::*, 3> metric_bands = {&round_bands::cosine, &round_bands::simple_regret,
-                                                                    &round_bands::cumulative_regret};
+inline constexpr std::array<band round_bands::*, 4> metric_bands = {
+    &round_bands::cosine, &round_bands::simple_regret, &round_bands::cumulative_regret, &round_bands::linear_regret};
 
 /// One algorithm's curves over rounds 1, …, T: `rounds[t - 1]` holds round t.
 struct curve {

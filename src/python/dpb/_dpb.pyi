@@ -92,6 +92,8 @@ class Bandit(Learner):
         D: Optional[float] = None,
         c_mu: Optional[float] = None,
         exact_answers: Optional[int] = None,
+        first_batch_seed: Optional[int] = None,
+        normalise_theta: bool = False,
     ) -> None: ...
     @property
     def alpha(self) -> float: ...
