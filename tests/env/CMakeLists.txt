@@ -4,7 +4,7 @@ dpb_add_test(dpb_env_driver_tests SOURCES driver_test.cpp trajectory_store_test.
              LIBRARIES dpb::driver LABELS env)
 
 if(TARGET dpb::tosser)
-  dpb_add_test(dpb_env_tosser_tests SOURCES tosser_test.cpp LIBRARIES dpb::tosser LABELS env)
+  dpb_add_test(dpb_env_tosser_tests SOURCES tosser_test.cpp tosser_published_test.cpp LIBRARIES dpb::tosser LABELS env)
 endif()
 
 if(TARGET dpb::avoiding)

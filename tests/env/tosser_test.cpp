@@ -180,7 +180,7 @@ TEST_CASE("tosser: a model that does not load throws format_error with MuJoCo's 
   SECTION("a model without the actuators") {
     const std::string xml = edited_model("name=\"tilt\"", "name=\"twist\"");
     CHECK_THAT(message_of<dpb::format_error>([&] { tosser::from_string(xml); }),
-               Catch::Matchers::Contains("lift and tilt"));
+               Catch::Matchers::Contains("has no actuator named tilt"));
   }
   SECTION("an empty string") {
     CHECK_THAT(message_of<dpb::invalid_argument>([&] { tosser::from_string(""); }),
