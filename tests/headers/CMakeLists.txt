@@ -6,6 +6,8 @@
 # Headers are grouped by what they need, so the heavy dependencies stay in few translation units:
 # - MuJoCo (a header that includes <mujoco/...> or env/tosser.hpp): compiled against dpb::tosser,
 #   when the Tosser environment is built;
+# - libzip (a header that includes <zip.h> or io/pool_file.hpp): compiled against
+#   dpb::pool_files, when that target is built;
 # - everything else, the Avoiding environment's public headers included, needs only Eigen, Boost
 #   and the standard library: compiled against dpb::dpb. dpb::avoiding keeps OMPL, CGAL and Embree
 #   private to its own sources, and compiling its headers without them checks that they stay so.
@@ -17,6 +19,7 @@ list(SORT _headers)
 
 set(_light_sources "")
 set(_mujoco_sources "")
+set(_zip_sources "")
 foreach(header IN LISTS _headers)
   string(MAKE_C_IDENTIFIER "${header}" _name)
   set(_source ${CMAKE_CURRENT_BINARY_DIR}/alone/${_name}.cpp)
@@ -25,6 +28,8 @@ foreach(header IN LISTS _headers)
   file(READ ${PROJECT_SOURCE_DIR}/include/${header} _text)
   if(_text MATCHES "#[ \t]*include[ \t]*<(mujoco/|dpb/env/tosser\\.hpp>)")
     list(APPEND _mujoco_sources ${_source})
+  elseif(_text MATCHES "#[ \t]*include[ \t]*<(zip\\.h|dpb/io/pool_file\\.hpp)>")
+    list(APPEND _zip_sources ${_source})
   else()
     list(APPEND _light_sources ${_source})
   endif()
@@ -38,6 +43,12 @@ if(TARGET dpb::tosser AND _mujoco_sources)
   add_library(dpb_headers_alone_mujoco OBJECT ${_mujoco_sources})
   target_link_libraries(dpb_headers_alone_mujoco PRIVATE dpb::tosser dpb_warnings)
   list(APPEND _header_targets dpb_headers_alone_mujoco)
+endif()
+
+if(TARGET dpb::pool_files AND _zip_sources)
+  add_library(dpb_headers_alone_zip OBJECT ${_zip_sources})
+  target_link_libraries(dpb_headers_alone_zip PRIVATE dpb::pool_files dpb_warnings)
+  list(APPEND _header_targets dpb_headers_alone_zip)
 endif()
 
 # One entry for all the targets, so two builds never run in one build tree at once.

@@ -12,3 +12,8 @@ endforeach()
 
 # Tests of include/dpb/io/trajectory_features.hpp: a user's trajectory set from CSV and .npy.
 dpb_add_test(trajectory_features_test SOURCES trajectory_features_test.cpp LABELS io)
+
+# Tests of include/dpb/io/pool_file.hpp: pools from .csv, .npy and .npz files (libzip).
+if(TARGET dpb::pool_files)
+  dpb_add_test(pool_file_test SOURCES pool_file_test.cpp LIBRARIES dpb::pool_files LABELS io)
+endif()

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <iterator>
 #include <limits>
 #include <random>
 #include <string>
@@ -422,6 +423,7 @@ TEST_CASE("trajectory features: missing, unreadable and unknown files are refuse
     const fs::path file = scratch.write(name, "x\n1\n");
     CHECK_THAT(refusal(file), Contains(file.string()) && Contains("must be .csv or .npy"));
   }
+  CHECK_THAT(refusal(scratch.dir / "set.npz"), Contains("dpb::io::read_pool_file"));
   CHECK_THAT(refusal(scratch.dir / "set"), Contains("has no extension"));
   CHECK_THAT(refusal(scratch.dir / "set.txt"), Contains("has extension \".txt\""));
 }
@@ -433,4 +435,72 @@ TEST_CASE("trajectory features: check_trajectory_features names the file and bot
   REQUIRE_THROWS_AS(dpb::io::check_trajectory_features(phi, 4, file), dpb::invalid_argument);
   REQUIRE_THROWS_WITH(dpb::io::check_trajectory_features(phi, 4, file),
                       Contains("robot/features.csv") && Contains("d = 3") && Contains("d = 4"));
+}
+
+TEST_CASE("trajectory features: write_trajectory_features reads back bit for bit", "[io][features][write]") {
+  const scratch_dir scratch;
+  std::mt19937_64 rng{Catch::rngSeed()};
+  std::normal_distribution<double> normal;
+  std::uniform_int_distribution<int> decade(-300, 300);
+  Eigen::MatrixXd phi(3, 50);
+  for (auto& x : phi.reshaped()) x = normal(rng) * std::pow(10.0, decade(rng));
+  const std::vector<double> specials = {-0.0, 0.0, std::numeric_limits<double>::denorm_min(),
+                                        -std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::min(),
+                                        std::numeric_limits<double>::max(), std::numeric_limits<double>::lowest(),
+                                        0.1, 1.0 / 3.0, 12345.678, 1e23, 5e-324};
+  for (std::size_t k = 0; k < specials.size(); ++k) phi.reshaped()(static_cast<Eigen::Index>(k)) = specials[k];
+  const auto same_bits = [](const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
+    if (x.rows() != y.rows() || x.cols() != y.cols()) return false;
+    for (Eigen::Index k = 0; k < x.size(); ++k)
+      if (std::bit_cast<std::uint64_t>(x.reshaped()(k)) != std::bit_cast<std::uint64_t>(y.reshaped()(k))) return false;
+    return true;
+  };
+  for (const char* name : {"set.csv", "set.npy", "SET.CSV", "deeper/dir/set.npy"}) {
+    INFO(name);
+    dpb::io::write_trajectory_features(scratch.dir / name, phi);
+    CHECK(same_bits(read_trajectory_features(scratch.dir / name), phi));
+    CHECK(read_trajectory_feature_names(scratch.dir / name) == std::vector<std::string>{"f1", "f2", "f3"});
+  }
+  dpb::io::write_trajectory_features(scratch.dir / "named.csv", phi, {"speed", "lane", "heading"});
+  CHECK(same_bits(read_trajectory_features(scratch.dir / "named.csv"), phi));
+  CHECK(read_trajectory_feature_names(scratch.dir / "named.csv") ==
+        std::vector<std::string>{"speed", "lane", "heading"});
+
+  // The CSV is a header and one line per trajectory; the .npy is numpy.save's layout, byte for byte.
+  const Eigen::MatrixXd small = (Eigen::MatrixXd(2, 2) << 0.1, -0.0, 2.5, 1e-300).finished();
+  dpb::io::write_trajectory_features(scratch.dir / "small.csv", small, {"x", "y"});
+  std::ifstream csv(scratch.dir / "small.csv", std::ios::binary);
+  CHECK(std::string(std::istreambuf_iterator<char>(csv), {}) == "x,y\n0.1,2.5\n-0,1e-300\n");
+  dpb::io::write_trajectory_features(scratch.dir / "small.npy", small);
+  std::ifstream npy_file(scratch.dir / "small.npy", std::ios::binary);
+  CHECK(std::string(std::istreambuf_iterator<char>(npy_file), {}) ==
+        npy(dict("<f8", false, "(2, 2)"), f8({0.1, 2.5, -0.0, 1e-300})));
+}
+
+TEST_CASE("trajectory features: write_trajectory_features refuses what no reader would take back",
+          "[io][features][write][errors]") {
+  const scratch_dir scratch;
+  const Eigen::MatrixXd phi = Eigen::MatrixXd::Ones(2, 3);
+  const auto refused = [&](const fs::path& file, const Eigen::MatrixXd& m, const std::vector<std::string>& names) {
+    try {
+      dpb::io::write_trajectory_features(file, m, names);
+    } catch (const dpb::invalid_argument& e) {
+      CHECK_FALSE(fs::exists(file));
+      return std::string(e.what());
+    }
+    FAIL("write_trajectory_features accepted " << file);
+    return std::string();
+  };
+  CHECK_THAT(refused(scratch.dir / "set.txt", phi, {}),
+             Contains("dpb::io::write_trajectory_features") && Contains("has extension \".txt\""));
+  Eigen::MatrixXd nan = phi;
+  nan(1, 2) = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THAT(refused(scratch.dir / "nan.npy", nan, {}), Contains("features(1, 2) = nan must be finite"));
+  CHECK_THAT(refused(scratch.dir / "empty.csv", Eigen::MatrixXd(2, 0), {}), Contains("features is 2x0"));
+  CHECK_THAT(refused(scratch.dir / "n.csv", phi, {"x"}), Contains("names has 1 entries but the features have d = 2"));
+  for (const char* bad : {"", " x", "a,b", "say \"hi\"", "two\nlines"}) {
+    INFO(bad);
+    CHECK_THAT(refused(scratch.dir / "n.csv", phi, {"ok", bad}), Contains("cannot be a CSV column name"));
+  }
+  CHECK_THAT(refused(scratch.dir / "n.csv", phi, {"x", "x"}), Contains("names[1] = \"x\" repeats an earlier name"));
 }
