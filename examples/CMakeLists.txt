@@ -33,6 +33,10 @@ endif()
 if(EXISTS ${PROJECT_SOURCE_DIR}/include/dpb/baselines.hpp)
   target_compile_definitions(reproduce PRIVATE DPB_REPRODUCE_BASELINES)
 endif()
+if(TARGET dpb::pool_files)
+  target_link_libraries(reproduce PRIVATE dpb::pool_files)
+  target_compile_definitions(reproduce PRIVATE DPB_REPRODUCE_POOL_FILES)
+endif()
 
 # Driver: DPB on the paper's Driver pool with a simulated person (docs/env/driver.md).
 add_executable(driver_example driver.cpp)

@@ -18,11 +18,18 @@
 #ifdef DPB_REPRODUCE_BASELINES
 #include <dpb/baselines.hpp>
 #endif
+#ifdef DPB_REPRODUCE_POOL_FILES
+#include <dpb/io/pool_file.hpp>
+#endif
+#include <dpb/detail/hash.hpp>
+#include <dpb/detail/text.hpp>
 
 #include <Eigen/Core>
 
 #include <array>
 #include <chrono>
+#include <fstream>
+#include <iterator>
 #include <iomanip>
 #include <iostream>
 #include <random>
@@ -32,8 +39,33 @@ namespace reproduce {
 
 namespace {
 
+/// The environment's pool read from the user's file (--pool-file), in place of a generated set.
+/// The set's name, which the cells' fingerprints carry, is the file's name and a hash of its bytes.
+template <class Env>
+environment_data read_environment(const Env& env, const std::string& title, const std::filesystem::path& file,
+                                  const settings& s) {
+#ifdef DPB_REPRODUCE_POOL_FILES
+  std::cerr << "pool " << Env::name << ": from " << file.string() << "\n";
+  dpb::io::pool_file_options options;
+  options.array = s.pool_array;
+  options.dim = env.dim();
+  dpb::pair_pool pool = dpb::io::read_pool_file(file, options);
+  std::ifstream in(file, std::ios::binary);
+  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const std::string name = "file:" + file.filename().string() + "-" +
+                           dpb::detail::hex_u64(dpb::detail::fnv1a64(bytes)).substr(0, 8) + "-" + s.pool_array;
+  std::cerr << "pool " << Env::name << ": " << pool.features().cols() << " trajectories, K = " << pool.size() << "\n";
+  return {std::string(Env::name), title + " (" + file.filename().string() + ")", name, std::move(pool)};
+#else
+  (void)env, (void)title, (void)s;
+  throw dpb::invalid_argument("reproduce: --pool-file " + file.string() + " needs a build with libzip (dpb::pool_files)");
+#endif
+}
+
 template <class Env>
 environment_data load_environment(const Env& env, const std::string& title, Eigen::Index n, const settings& s) {
+  if (const auto f = s.pool_files.find(std::string(Env::name)); f != s.pool_files.end())
+    return read_environment(env, title, f->second, s);
   const std::filesystem::path file = s.cache / dpb::env::trajectory_cache_name(env, n, s.pool_seed);
   const auto start = std::chrono::steady_clock::now();
   std::cerr << "pool " << Env::name << ": " << n << " trajectories (cache " << file.string() << ")\n";
@@ -126,7 +158,10 @@ std::vector<std::string> available_envs() {
 environment_data make_environment(const std::string& name, const settings& s) {
   if (name == "driver") return load_environment(dpb::env::driver{}, "Driver", s.driver_trajectories, s);
 #ifdef DPB_REPRODUCE_TOSSER
-  if (name == "tosser") return load_environment(dpb::env::tosser{}, "Tosser", s.tosser_trajectories, s);
+  if (name == "tosser")
+    return s.fid.published_tosser
+               ? load_environment(dpb::env::tosser::published(), "Tosser (published model)", s.tosser_trajectories, s)
+               : load_environment(dpb::env::tosser{}, "Tosser", s.tosser_trajectories, s);
 #endif
 #ifdef DPB_REPRODUCE_AVOIDING
   if (name == "avoiding") return load_environment(dpb::env::avoiding{}, "Avoiding", s.avoiding_trajectories, s);

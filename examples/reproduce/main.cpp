@@ -108,6 +108,12 @@ int main(int argc, char** argv) {
                  "same --out; the run that finds all cells done writes the CSVs, figures and report");
   app.add_option("--out", s.out, "Results directory (default results/, or results/quick/ with --quick)");
   app.add_option("--cache", s.cache, "Directory of the cached trajectory sets")->capture_default_str();
+  std::vector<std::string> pool_files;
+  app.add_option("--pool-file", pool_files,
+                 "env=FILE: that environment's trajectory set from a .csv, .npy or .npz file (e.g. the published "
+                 "ctrl_samples/driver_features.npz), paired i against i + N/2; repeatable (docs/formats/pool-files.md)");
+  app.add_option("--pool-array", s.pool_array, "The array of an .npz pool file that holds the features")
+      ->capture_default_str();
   app.add_flag("--quick", s.quick,
                "Smoke configuration: 3 seeds, pools of 2,000 / 2,000 / 400 trajectories, schedules scaled by 0.2 "
                "(smooth 78 rounds, abrupt changes at 20 and 40 of 60), baselines with M = 50, burn-in 200, thin 10; "
@@ -145,6 +151,12 @@ int main(int argc, char** argv) {
 
   try {
     const bool out_given = app.count("--out") > 0;
+    for (const std::string& p : pool_files) {
+      const auto eq = p.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == p.size())
+        throw dpb::invalid_argument("reproduce: --pool-file " + p + " must be env=FILE (e.g. driver=driver_features.npz)");
+      s.pool_files[p.substr(0, eq)] = p.substr(eq + 1);
+    }
     const bool official = profile == "official";
     s.fid = {official, official, official, official, official, official};
     if (!first_batch.empty()) s.fid.random_first_batch = first_batch == "random";

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -51,6 +52,9 @@ struct settings {
   Eigen::Index tosser_trajectories = 40000;
   Eigen::Index avoiding_trajectories = 5000;
   std::uint64_t pool_seed = 1;
+  // pools read from files instead (--pool-file env=FILE): environment → file, and the .npz array
+  std::map<std::string, std::filesystem::path> pool_files;
+  std::string pool_array = "features";
   // scenarios: the paper's schedules, or shortened by `schedule_scale` (--quick)
   double schedule_scale = 1.0;
   // running

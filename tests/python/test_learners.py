@@ -340,18 +340,23 @@ def test_a_state_of_other_settings_is_refused(pool):
 
 # --- threads and the GIL -----------------------------------------------------------------------
 
-def steps_during(call):
-    """How many Python steps another thread ran strictly inside ``call()`` (timed in its own thread).
-    The interpreter's forced switches are pushed out of the way (a switch interval of 100 s), and
-    the other thread hands the GIL back after every step, so it can run only while the calling
-    thread has released the GIL: a call that holds it throughout lets no step run."""
-    window, ticks = {}, []
+def steps_during(call, repeats):
+    """How many Python steps another thread ran strictly inside a call of ``call()`` (each call
+    timed in its own thread), over up to ``repeats`` calls, stopping at the first call inside which
+    one ran. The interpreter's forced switches are pushed out of the way (a switch interval of
+    100 s), and the other thread hands the GIL back after every step, so it can run only while the
+    calling thread has released the GIL: a call that holds it throughout lets no step run, however
+    often it is repeated. Repeating lets a loaded machine schedule the other thread at all."""
+    windows, ticks = [], []
     stop = threading.Event()
 
     def worker():
-        window["start"] = time.perf_counter()
-        call()
-        window["end"] = time.perf_counter()
+        for _ in range(repeats):
+            start = time.perf_counter()
+            call()
+            windows.append((start, time.perf_counter()))
+            if any(start < t < windows[-1][1] for t in list(ticks)):
+                break
         stop.set()
 
     def counter():
@@ -369,7 +374,7 @@ def steps_during(call):
             t.join(timeout=300)
     finally:
         sys.setswitchinterval(interval)
-    return sum(window["start"] < t < window["end"] for t in ticks)
+    return sum(any(a < t < b for a, b in windows) for t in ticks)
 
 
 def test_the_gil_is_released_during_the_work():
@@ -383,11 +388,11 @@ def test_the_gil_is_released_during_the_work():
     # The control: a binding that holds the GIL (a metric over 2·10⁶ candidates) lets no step run,
     # so the count can tell the two apart.
     x = rng.normal(size=(2000000, 4))
-    assert steps_during(lambda: dpb.best_query_value(x, THETA)) == 0
-    assert steps_during(lambda: learner.tell(batch, labels)) > 0   # 30,000 Metropolis steps
-    assert steps_during(lambda: learner.ask(10)) > 0               # mutual information, K = 20,000, M = 500
+    assert steps_during(lambda: dpb.best_query_value(x, THETA), repeats=5) == 0
+    assert steps_during(lambda: learner.tell(batch, labels), repeats=50) > 0   # 30,000 Metropolis steps
+    assert steps_during(lambda: learner.ask(10), repeats=50) > 0               # mutual information, K = 20,000, M = 500
     bandit = dpb.Bandit(pool)
-    assert steps_during(lambda: [bandit.ask(10) for _ in range(20)]) > 0
+    assert steps_during(lambda: bandit.ask(10), repeats=500) > 0
 
 
 def test_one_learner_from_several_threads_is_serialised(pool):

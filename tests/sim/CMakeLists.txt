@@ -18,3 +18,11 @@ if(DPB_BUILD_EXAMPLES AND NOT DPB_SANITIZE)
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/reproduce_profile -P ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_profile.cmake)
   set_tests_properties(sim_reproduce_profile PROPERTIES LABELS sim)
 endif()
+
+# The reproduction on a trajectory set from a file (--pool-file), in the published .npz layout.
+if(DPB_BUILD_EXAMPLES AND NOT DPB_SANITIZE AND TARGET dpb::pool_files)
+  add_test(NAME sim_reproduce_pool_file
+           COMMAND ${CMAKE_COMMAND} -DREPRODUCE=$<TARGET_FILE:reproduce> -DPYTHON=/usr/bin/python3
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/reproduce_pool_file -P ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_pool_file.cmake)
+  set_tests_properties(sim_reproduce_pool_file PROPERTIES LABELS sim)
+endif()
