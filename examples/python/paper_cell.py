@@ -52,9 +52,9 @@ def run_cell(seed=0, algorithms=dpb.ALGORITHMS, quick=False, cache="cache", pool
 def write_csv(path, results):
     with open(path, "w", newline="") as f:
         out = csv.writer(f)
-        out.writerow(["algorithm", "round", "cosine", "simple_regret", "cumulative_regret"])
+        out.writerow(["algorithm", "round", "cosine", "simple_regret", "cumulative_regret", "linear_regret"])
         for name, r in results.items():
-            for row in zip(r["round"], r["cosine"], r["simple_regret"], r["cumulative_regret"]):
+            for row in zip(r["round"], r["cosine"], r["simple_regret"], r["cumulative_regret"], r["linear_regret"]):
                 out.writerow([name, int(row[0])] + [repr(float(v)) for v in row[1:]])
 
 

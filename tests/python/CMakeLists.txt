@@ -10,7 +10,9 @@ set(dpb_python_test_environment
     "DPB_PYTHON_REFERENCE=$<TARGET_FILE:python_reference>"
     "DPB_BUILD_DIR=${PROJECT_BINARY_DIR}"
     "DPB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-if(TARGET reproduce)
+# The reproduction program is defined after the tests (examples/), so ask for the option, not
+# the target; the generator expression resolves once every target exists.
+if(DPB_BUILD_EXAMPLES)
   list(APPEND dpb_python_test_environment "DPB_REPRODUCE=$<TARGET_FILE:reproduce>")
 endif()
 

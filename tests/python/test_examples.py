@@ -63,5 +63,6 @@ def test_a_figure2_cell_from_python_is_the_reproductions_cell(tmp_path):
         _, results = paper_cell.run_cell(seed, algorithms, quick=True, cache=str(tmp_path / "cache"))
         for name in algorithms:
             cpp = cell_file(tmp_path / "results", name, seed)
-            python = np.column_stack([results[name][k] for k in ("round", "cosine", "simple_regret", "cumulative_regret")])
+            python = np.column_stack([results[name][k] for k in
+                                      ("round", "cosine", "simple_regret", "cumulative_regret", "linear_regret")])
             assert python.tolist() == cpp.tolist(), "%s, seed %d" % (name, seed)
