@@ -5,6 +5,7 @@
 #include "source_hash.hpp"  // DPB_REPRODUCE_SOURCE_HASH, written by the build
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -17,11 +18,10 @@ std::size_t scaled_rounds(const settings& s, std::size_t r) {
 std::string_view source_hash() { return DPB_REPRODUCE_SOURCE_HASH; }
 
 std::string profile_name(const fidelity& f) {
-  const bool all = f.random_first_batch && f.normalise_theta && f.linear_regret && f.official_abrupt &&
-                   f.published_max_regret && f.published_tosser;
-  const bool none = !f.random_first_batch && !f.normalise_theta && !f.linear_regret && !f.official_abrupt &&
-                    !f.published_max_regret && !f.published_tosser;
-  return all ? "official" : none ? "paper" : "custom";
+  const std::array points{f.random_first_batch, f.normalise_theta,      f.linear_regret,
+                          f.official_abrupt,    f.published_max_regret, f.published_tosser};
+  const auto set = std::count(points.begin(), points.end(), true);
+  return set == 0 ? "paper" : set == std::ssize(points) ? "official" : "custom";
 }
 
 std::string fingerprint(const settings& s, const std::string& algorithm, const std::string& set_name) {

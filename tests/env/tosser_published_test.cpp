@@ -4,6 +4,8 @@
 #include <dpb/env/tosser.hpp>
 #include <dpb/env/trajectory_store.hpp>
 
+#include "tosser_support.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <chrono>
@@ -22,27 +24,9 @@ namespace {
 using dpb::env::tosser;
 using dpb::env::tosser_names;
 
-Eigen::VectorXd vec(std::initializer_list<double> values) {
-  Eigen::VectorXd v(static_cast<Eigen::Index>(values.size()));
-  Eigen::Index i = 0;
-  for (const double x : values) v(i++) = x;
-  return v;
-}
+using dpb_test::vec;
 
-/// The message of the exception of type E that f() throws; fails the test if f throws nothing
-/// or something else.
-template <class E, class F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    FAIL("threw another exception: " << e.what());
-  }
-  FAIL("threw nothing");
-  return {};
-}
+using dpb_test::message_of;
 
 /// `text` with every occurrence of each `from` replaced by its `to`.
 std::string renamed(std::string text, const std::vector<std::pair<std::string, std::string>>& renames) {

@@ -1,6 +1,8 @@
 #include <dpb/env/tosser.hpp>
 #include <dpb/env/trajectory_store.hpp>
 
+#include "tosser_support.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -28,12 +30,7 @@ std::string edited_model(const std::string& from, const std::string& to) {
   return xml;
 }
 
-Eigen::VectorXd vec(std::initializer_list<double> values) {
-  Eigen::VectorXd v(static_cast<Eigen::Index>(values.size()));
-  Eigen::Index i = 0;
-  for (const double x : values) v(i++) = x;
-  return v;
-}
+using dpb_test::vec;
 
 /// Initial joint positions that put the ball at rest on the paddle: paddle tilted by `a` (hand
 /// at lift 0), ball turned by `a` so it lies flat on it, its centre at y = −0.08. The paddle's top
@@ -45,20 +42,7 @@ Eigen::VectorXd resting_on_paddle(double a) {
   return vec({0.0, a, z_world - 1.0, -0.08, a});
 }
 
-/// The message of the exception of type E that f() throws; fails the test if f throws nothing
-/// or something else.
-template <class E, class F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    FAIL("threw another exception: " << e.what());
-  }
-  FAIL("threw nothing");
-  return {};
-}
+using dpb_test::message_of;
 
 /// Catch's --rng-seed picks the item seeds, so a failure reruns with the seed it printed.
 std::uint64_t set_seed() { return static_cast<std::uint64_t>(Catch::rngSeed()); }

@@ -5,6 +5,8 @@
 
 #include <dpb/io/pool_file.hpp>
 
+#include "scratch_dir.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <Eigen/Core>
@@ -34,28 +36,9 @@ using dpb::io::pool_layout;
 using dpb::io::read_pool_file;
 using dpb::io::write_pool_file;
 
-/// A directory of its own under the system's temporary directory, removed with everything in it.
-struct scratch_dir {
-  fs::path dir;
-  scratch_dir() {
-    std::random_device seed;
-    dir = fs::temp_directory_path() / ("dpb_pool_file_" + std::to_string(seed()) + "_" + std::to_string(seed()));
-    fs::create_directories(dir);
-  }
-  ~scratch_dir() {
-    std::error_code ignored;
-    fs::remove_all(dir, ignored);
-  }
-  scratch_dir(const scratch_dir&) = delete;
-  scratch_dir& operator=(const scratch_dir&) = delete;
-
-  fs::path write(const std::string& name, const std::string& bytes) const {
-    const fs::path file = dir / name;
-    std::ofstream out(file, std::ios::binary | std::ios::trunc);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    REQUIRE(out.good());
-    return file;
-  }
+/// This test's scratch directories.
+struct scratch_dir : dpb_test::scratch_dir {
+  scratch_dir() : dpb_test::scratch_dir("dpb_pool_file_") {}
 };
 
 std::string slurp(const fs::path& file) {

@@ -4,6 +4,8 @@
 
 #include <dpb/io/trajectory_features.hpp>
 
+#include "scratch_dir.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <Eigen/Core>
@@ -30,30 +32,9 @@ using Catch::Matchers::Contains;
 using dpb::io::read_trajectory_feature_names;
 using dpb::io::read_trajectory_features;
 
-/// A directory of its own under the system's temporary directory, removed with everything in it.
-struct scratch_dir {
-  fs::path dir;
-  scratch_dir() {
-    std::random_device seed;
-    dir = fs::temp_directory_path() /
-          ("dpb_trajectory_features_" + std::to_string(seed()) + "_" + std::to_string(seed()));
-    fs::create_directories(dir);
-  }
-  ~scratch_dir() {
-    std::error_code ignored;
-    fs::remove_all(dir, ignored);
-  }
-  scratch_dir(const scratch_dir&) = delete;
-  scratch_dir& operator=(const scratch_dir&) = delete;
-
-  /// Writes `bytes` to `name` in this directory and returns its path.
-  fs::path write(const std::string& name, const std::string& bytes) const {
-    const fs::path file = dir / name;
-    std::ofstream out(file, std::ios::binary | std::ios::trunc);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    REQUIRE(out.good());
-    return file;
-  }
+/// This test's scratch directories.
+struct scratch_dir : dpb_test::scratch_dir {
+  scratch_dir() : dpb_test::scratch_dir("dpb_trajectory_features_") {}
 };
 
 /// The message of the trajectory_features_error that reading `file` throws (a test failure if it
