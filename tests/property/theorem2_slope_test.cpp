@@ -81,3 +81,70 @@ TEST_CASE("Theorem 2: regret with gamma = 1 - (dT)^(-1/2) grows sublinearly and 
   WARN(report.str());
 }
 
+
+TEST_CASE("Theorem 2 with the design radius at full width: regret grows sublinearly, against Theorem 1 at full and half width",
+          "[property][theorem2][regret][design_radius][slow]") {
+  // The same drift, horizons up to 4000, γ = 1 − (dT)^{−1/2} and label streams as above. DPB with
+  // design_radius{T} (valid at every round t ≤ T at once, proofs/design_radius.md) at full width,
+  // next to Theorem 1's α_t at full width and at the published 0.5 width (no theorem covers it).
+  const regret_config c;
+  const std::vector<std::size_t> grid = {500, 1000, 2000, 4000};
+  const std::size_t seeds = 8;
+  std::vector<double> x(grid.begin(), grid.end());
+  std::vector<std::vector<double>> design(grid.size()), full(grid.size()), half(grid.size());
+  std::size_t event_failures = 0, a10_failures = 0, decomposition_failures = 0, runs = 0;
+  std::vector<double> max_ratios;
+  using design_bandit = dpb::preference_bandit<dpb::logistic_link, dpb::geometric_discount, dpb::design_radius, dpb::fixed_pool>;
+  using theorem1_bandit =
+      dpb::preference_bandit<dpb::logistic_link, dpb::geometric_discount, dpb::scaled<dpb::theorem1_radius>, dpb::fixed_pool>;
+  for (std::size_t i = 0; i < seeds; ++i) {
+    std::mt19937_64 setup(run_seed(Catch::rngSeed() + 401, i));
+    const Eigen::MatrixXd pool = random_pool(c.d, c.k, c.D, setup);
+    const double phase = std::uniform_real_distribution<double>(0.0, 6.283185307179586)(setup);
+    for (std::size_t g = 0; g < grid.size(); ++g) {
+      const std::size_t T = grid[g];
+      const drift_schedule drift = quarter_turns(c, T, phase);
+      const double gamma = gamma_of(c, T);
+      const std::size_t n = dpb::geometric_discount(gamma).effective_memory();
+      {
+        std::mt19937_64 rng(run_seed(Catch::rngSeed() + 402 + T, i));
+        design_bandit bandit(dpb::fixed_pool(pool), dpb::geometric_discount(gamma), dpb::design_radius(T), options_of(c));
+        const regret_run r = run_regret(bandit, pool, drift, T, n, rng);
+        design[g].push_back(r.regret);
+        max_ratios.push_back(r.max_ratio);
+        ++runs;
+        event_failures += !r.event;
+        a10_failures += r.event && !r.a10;
+        decomposition_failures += r.event && r.regret > r.decomposition;
+      }
+      for (const double width : {1.0, 0.5}) {
+        std::mt19937_64 rng(run_seed(Catch::rngSeed() + 402 + T, i));
+        theorem1_bandit bandit(dpb::fixed_pool(pool), dpb::geometric_discount(gamma),
+                               dpb::scaled<dpb::theorem1_radius>({}, width), options_of(c));
+        (width == 1.0 ? full : half)[g].push_back(run_regret(bandit, pool, drift, T, n, rng).regret);
+      }
+    }
+  }
+  std::mt19937_64 boot(run_seed(Catch::rngSeed() + 404, 0));
+  const auto ci_half = paired_bootstrap(x, design, half, boot);
+  const auto ci_full = paired_bootstrap(x, design, full, boot);
+  const auto m_design = means(design), m_full = means(full), m_half = means(half);
+  std::ostringstream report;
+  report << seeds << " seeds, T = 500..4000. Mean R_T (design radius / Theorem 1 full / Theorem 1 0.5):";
+  for (std::size_t g = 0; g < grid.size(); ++g)
+    report << " T=" << grid[g] << ": " << m_design[g] << " / " << m_full[g] << " / " << m_half[g] << ";";
+  report << " log-log slope: design radius " << loglog_slope(x, m_design) << " [" << ci_half.a_lo << ", " << ci_half.a_hi
+         << "], Theorem 1 full " << loglog_slope(x, m_full) << " [" << ci_full.b_lo << ", " << ci_full.b_hi
+         << "], Theorem 1 0.5 " << loglog_slope(x, m_half) << " [" << ci_half.b_lo << ", " << ci_half.b_hi
+         << "] (95% paired bootstrap over seeds). Event (the design radius covers theta* at good rounds) failed in "
+         << event_failures << " of " << runs << " runs; (A10) failed on the event in " << a10_failures
+         << "; R_T above the (A12) decomposition on the event in " << decomposition_failures
+         << ". Per-run max of |theta_hat_{t-1} - theta*_t|_V / alpha*_{t-1}: median " << quantile(max_ratios, 0.5)
+         << ", max " << quantile(max_ratios, 1.0);
+  INFO(report.str());
+  CHECK(ci_half.a_hi < 1.0);  // sublinear with a valid radius at full width
+  CHECK(a10_failures == 0);
+  CHECK(decomposition_failures == 0);
+  CHECK(clopper_pearson(event_failures, runs, 0.001).lower <= c.delta);
+  WARN(report.str());
+}

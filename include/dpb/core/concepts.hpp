@@ -79,11 +79,38 @@ struct radius_inputs {
 
 /// The width α_t of the exploration term of eq. (4).
 /// Requires: `alpha(in)` ≥ 0 for every valid `radius_inputs`.
-/// Models: theorem1_radius (α_t as Theorem 1 prints it), constant_radius, scaled<R>.
+/// Refined by `design_aware_radius` (a radius that also reads the learner's design).
+/// Models: theorem1_radius (α_t as Theorem 1 prints it), design_radius, constant_radius, scaled<R>.
 template <class R>
 concept confidence_radius = requires(const R& r, const radius_inputs& in) {
   { r.alpha(in) } -> std::convertible_to<double>;
 };
+
+/// What a `design_aware_radius` reads of the learner's design at round t, beyond
+/// `radius_inputs` (proofs/design_radius.md). With weights w(a) of the discount over the answers
+/// kept, N = effective_memory() and V_t the design matrix of eq. (4):
+struct design_statistics {
+  /// ln det(W_t / λ), W_t = Σ_a w(a)² X Xᵀ + λI (the squared-weight design of the noise bound).
+  double log_det_squared = 0.0;
+  /// λ_min(V_t) (≥ λ).
+  double min_eigenvalue = 1.0;
+  /// λ_max(V_t^{-1/2} V^old_t V_t^{-1/2}) ∈ [0, 1], V^old_t = Σ_{a ≥ N} w(a) X Xᵀ: how much of
+  /// V_t the answers older than N make up in the direction where they weigh most.
+  double old_share = 0.0;
+  /// Σ_{a ≥ N} w(a) (μ(S‖X‖) − μ(−S‖X‖))²: the weighted squares of the largest change of the
+  /// answer probability the drift can make for each old answer.
+  double old_range = 0.0;
+};
+
+/// A `confidence_radius` that can also read the design (`design_statistics`); the learner then
+/// computes them once per α_t and calls `alpha(in, stats)`. `alpha(in)` alone must be a width
+/// valid for every design that `radius_inputs` allows (every statistic at its worst case).
+/// Models: design_radius, scaled<R> of a design_aware_radius R.
+template <class R>
+concept design_aware_radius =
+    confidence_radius<R> && requires(const R& r, const radius_inputs& in, const design_statistics& s) {
+      { r.alpha(in, s) } -> std::convertible_to<double>;
+    };
 
 /// The candidate set 𝒳 at the current round, one candidate query vector per column (d×K).
 /// Requires: `dim()` = d, `size()` = K ≥ 1, `candidates()` the d×K matrix (finite entries),

@@ -6,6 +6,7 @@
 #include <dpb/core/concepts.hpp>
 #include <dpb/core/design_matrix.hpp>
 #include <dpb/core/detail/check_answers.hpp>
+#include <dpb/core/detail/design_statistics.hpp>
 #include <dpb/core/detail/ucb_ranking.hpp>
 #include <dpb/core/discounted_mle.hpp>
 #include <dpb/core/error.hpp>
@@ -114,8 +115,18 @@ class preference_bandit {
   const Eigen::VectorXd& theta_hat() const noexcept { return options_.normalise_theta ? unit_theta_ : theta_; }
   /// V_t = Σ_{a<t} w(a) X Xᵀ + λI.
   const Eigen::MatrixXd& design() const noexcept { return design_.matrix(); }
-  /// α_t of the radius policy at the current round t.
-  double alpha() const { return radius_.alpha(radius_in()); }
+  /// α_t of the radius policy at the current round t (a `design_aware_radius` also reads
+  /// `design_statistics()`).
+  double alpha() const {
+    if constexpr (design_aware_radius<Radius>) return radius_.alpha(radius_in(), design_statistics());
+    else return radius_.alpha(radius_in());
+  }
+  /// What a `design_aware_radius` reads of the design at round t, computed from the answers
+  /// kept (O(n d² + d³) for n answers).
+  dpb::design_statistics design_statistics() const {
+    return detail::measure_design(history_, discount_, design_.matrix(), design_.cholesky(), options_.lambda, link_,
+                                  options_.S);
+  }
   /// The inputs the radius sees at round t.
   radius_inputs radius_in() const {
     return {t_, d_, options_.lambda, options_.delta, options_.S, D_, c_mu_, discount_.weight_sum(t_),

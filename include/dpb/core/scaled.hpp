@@ -11,7 +11,8 @@
 namespace dpb {
 
 /// c · α_t of the radius R. The published experiments used scaled<theorem1_radius>{{}, 0.5}:
-/// Theorem 1's width is conservative (docs/theory.md shows by how much). Models `confidence_radius`.
+/// Theorem 1's width is conservative (docs/theory.md shows by how much). Models `confidence_radius`,
+/// and `design_aware_radius` when R does.
 ///
 ///     using half_width = dpb::scaled<dpb::theorem1_radius>;   // the published width: 0.5 · α_t
 ///     dpb::preference_bandit<dpb::logistic_link, dpb::geometric_discount, half_width> bandit(
@@ -24,6 +25,12 @@ class scaled {
       detail::fail("dpb::scaled", "factor = ", factor, " must be finite and >= 0");
   }
   double alpha(const radius_inputs& in) const { return factor_ * radius_.alpha(in); }
+  /// c times R's width at the learner's design (when R reads it).
+  double alpha(const radius_inputs& in, const design_statistics& s) const
+    requires design_aware_radius<R>
+  {
+    return factor_ * radius_.alpha(in, s);
+  }
   double factor() const noexcept { return factor_; }
   const R& base() const noexcept { return radius_; }
 

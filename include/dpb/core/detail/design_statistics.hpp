@@ -1,0 +1,61 @@
+#pragma once
+/// \file
+/// `dpb::detail::measure_design`: the `design_statistics` of a learner's answers.
+
+#include <dpb/core/bandit_options.hpp>
+#include <dpb/core/concepts.hpp>
+#include <dpb/core/error.hpp>
+#include <dpb/core/observation_history.hpp>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+#include <cstddef>
+
+namespace dpb::detail {
+
+/// The `design_statistics` of the answers kept in `history` (oldest first) under `discount`,
+/// with V_t = `v` (factor `v_llt`), regulariser λ and bound S on ‖θ*‖. O(n d² + d³) for n kept
+/// answers; with weights decay^a = 1 the squared-weight design is V_t itself and is not re-summed.
+template <discount_scheme Discount, link_function Link>
+design_statistics measure_design(const observation_history& history, const Discount& discount,
+                                 const Eigen::MatrixXd& v, const Eigen::LLT<Eigen::MatrixXd>& v_llt, double lambda,
+                                 const Link& link, double S) {
+  const Eigen::Index d = v.rows(), n = history.size();
+  const std::size_t memory = discount.effective_memory();
+  const Eigen::Index old = memory >= std::size_t(n) ? 0 : n - Eigen::Index(memory);  // answers of age ≥ N
+  Eigen::VectorXd w(n);  // w(age) of each kept answer, oldest first
+  for (Eigen::Index s = 0; s < n; ++s) w(s) = discount.weight(std::size_t(n - 1 - s));
+  const auto x = history.queries();
+
+  design_statistics out;
+  Eigen::MatrixXd squared;
+  if (decay_of(discount) == 1.0) {
+    squared = v;  // w(a) ∈ {0, 1} on the kept answers: W_t = V_t
+  } else {
+    const Eigen::MatrixXd xw = x * w.asDiagonal();
+    squared = lambda * Eigen::MatrixXd::Identity(d, d);
+    squared.noalias() += xw * xw.transpose();
+  }
+  const Eigen::LLT<Eigen::MatrixXd> w_llt(squared / lambda);
+  if (w_llt.info() != Eigen::Success) throw numerical_error("dpb: the squared-weight design W_t is not positive definite");
+  out.log_det_squared = 2.0 * w_llt.matrixLLT().diagonal().array().log().sum();
+  out.min_eigenvalue = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(v, Eigen::EigenvaluesOnly).eigenvalues()(0);
+
+  if (old > 0) {
+    const Eigen::VectorXd root = w.head(old).cwiseSqrt();
+    const Eigen::MatrixXd xo = x.leftCols(old) * root.asDiagonal();  // V^old = xo xoᵀ
+    const Eigen::MatrixXd y = v_llt.matrixL().solve(xo);            // L⁻¹ xo: ρ = ‖L⁻¹ xo‖₂²
+    out.old_share = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(y * y.transpose(), Eigen::EigenvaluesOnly)
+                        .eigenvalues()(d - 1);
+    for (Eigen::Index s = 0; s < old; ++s) {
+      const double range = 2.0 * link.mean(S * x.col(s).norm()) - 1.0;  // μ(r) − μ(−r), as μ(−r) = 1 − μ(r)
+      out.old_range += w(s) * range * range;
+    }
+  }
+  return out;
+}
+
+}  // namespace dpb::detail
