@@ -3,6 +3,7 @@
 #include "experiments.hpp"
 
 #include <dpb/baselines/paper_dpb.hpp>
+#include <dpb/core/radius.hpp>
 #include <dpb/core/error.hpp>
 #include <dpb/env/driver.hpp>
 #include <dpb/env/trajectory_store.hpp>
@@ -142,6 +143,24 @@ constexpr algorithm table[] = {
        dpb::paper_dpb_settings settings = c.s.dpb;
        if (c.s.fid.random_first_batch) settings.first_batch_seed = c.learner_seed;
        settings.normalise_theta = c.s.fid.normalise_theta;
+       if (c.s.radius == "design") {
+         // α★ must hold at each batch's ask at once: a union over the run's batches.
+         const std::size_t rounds =
+             c.s.rounds != 0 ? c.s.rounds : std::visit([](const auto& scenario) { return scenario.rounds(); }, c.scenario);
+         const std::size_t batches = (rounds + std::size_t(c.s.batch) - 1) / std::size_t(c.s.batch);
+         using radius = dpb::scaled<dpb::design_radius>;
+         dpb::preference_bandit<dpb::logistic_link, dpb::geometric_discount, radius, dpb::pair_pool> l(
+             c.env.pool, dpb::geometric_discount{settings.gamma},
+             radius{dpb::design_radius{std::max<std::size_t>(batches, 1)}, settings.alpha_scale},
+             dpb::paper_dpb_options(settings));
+         return run(l, c);
+       }
+       if (c.s.radius == "constant") {
+         dpb::preference_bandit<dpb::logistic_link, dpb::geometric_discount, dpb::constant_radius, dpb::pair_pool> l(
+             c.env.pool, dpb::geometric_discount{settings.gamma}, dpb::constant_radius{c.s.alpha},
+             dpb::paper_dpb_options(settings));
+         return run(l, c);
+       }
        dpb::paper_dpb l = dpb::make_paper_dpb(c.env.pool, settings);
        return run(l, c);
      }},

@@ -36,6 +36,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -203,7 +204,14 @@ int main(int argc, char** argv) {
   app.add_option("--S", s.dpb.S, "DPB bound S on ‖θ*‖ (constraint of eq. (5))")->capture_default_str();
   app.add_option("--D", s.dpb.D, "DPB bound D on ‖X‖ in α_t")->capture_default_str();
   app.add_option("--c-mu", s.dpb.c_mu, "DPB c_μ in α_t")->capture_default_str();
-  app.add_option("--alpha-scale", s.dpb.alpha_scale, "DPB width = alpha-scale · α_t of Theorem 1")->capture_default_str();
+  app.add_option("--radius", s.radius,
+                 "DPB's radius: theorem1 (α_t of Theorem 1, as published), design (α★_t of dpb::design_radius, "
+                 "valid at every batch of a run at once) or constant (--alpha)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"theorem1", "design", "constant"}));
+  app.add_option("--alpha-scale", s.dpb.alpha_scale,
+                 "DPB width = alpha-scale · the radius (default 0.5 with theorem1, as published; 1 with design)");
+  app.add_option("--alpha", s.alpha, "The width α of --radius constant (finite, >= 0)");
   app.add_option("--samples", s.samples, "Baselines: posterior samples M per batch")->capture_default_str();
   app.add_option("--burn-in", s.burn_in, "Baselines: Metropolis burn-in steps")->capture_default_str();
   app.add_option("--thin", s.thin, "Baselines: Metropolis thinning")->capture_default_str();
@@ -300,6 +308,16 @@ int main(int argc, char** argv) {
       s.pool_files[p.substr(0, eq)] = p.substr(eq + 1);
     }
     if (slurm.dry_run && !on_slurm) throw dpb::invalid_argument("reproduce: --dry-run needs --slurm");
+    if (s.radius == "constant" && !app.count("--alpha"))
+      throw dpb::invalid_argument("reproduce: --radius constant needs --alpha (the width in every round)");
+    if (s.radius != "constant" && app.count("--alpha"))
+      throw dpb::invalid_argument("reproduce: --alpha = " + std::to_string(s.alpha) + " needs --radius constant (radius is " +
+                                  s.radius + ")");
+    if (s.radius == "constant" && app.count("--alpha-scale"))
+      throw dpb::invalid_argument("reproduce: --alpha-scale scales --radius theorem1 or design, not constant (give --alpha)");
+    if (s.radius == "constant" && !(s.alpha >= 0.0 && std::isfinite(s.alpha)))
+      throw dpb::invalid_argument("reproduce: --alpha = " + std::to_string(s.alpha) + " must be finite and >= 0");
+    if (s.radius == "design" && !app.count("--alpha-scale")) s.dpb.alpha_scale = 1.0;  // a valid radius at full width
     if (!shard.empty()) {
       const auto slash = shard.find('/');
       if (slash == std::string::npos) throw dpb::invalid_argument("reproduce: --shard " + shard + " must be i/n");
@@ -318,7 +336,7 @@ int main(int argc, char** argv) {
     plan the_plan;
     if (!sweep_file.empty()) {
       for (const char* flag : {"--figure", "--env", "--algorithms", "--seeds", "--rounds", "--batch", "--gamma",
-                               "--lambda", "--delta", "--S", "--D", "--c-mu", "--alpha-scale", "--samples",
+                               "--lambda", "--delta", "--S", "--D", "--c-mu", "--alpha-scale", "--radius", "--alpha", "--samples",
                                "--burn-in", "--thin", "--pool-seed", "--quick", "--profile", "--first-batch",
                                "--normalise-theta", "--regret", "--abrupt", "--max-regret", "--tosser-model",
                                "--avoiding-model", "--avoiding-scene"})
@@ -347,7 +365,8 @@ int main(int argc, char** argv) {
       // The default results directory names what differs from the paper's setting: the profile, the
       // arm, the scene (e.g. results/official, results/arm, results/quick-arm-wine_glass).
       std::string profile_dir = reproduce::profile_name(s.fid) == "paper" ? "" : reproduce::profile_name(s.fid);
-      for (const std::string part : {s.avoiding_model == "arm" ? "arm" : "", s.avoiding_scene == "standard" ? "" : s.avoiding_scene.c_str()})
+      for (const std::string part : {s.radius == "theorem1" ? "" : s.radius.c_str(), s.avoiding_model == "arm" ? "arm" : "",
+                                     s.avoiding_scene == "standard" ? "" : s.avoiding_scene.c_str()})
         if (!part.empty()) profile_dir += (profile_dir.empty() ? "" : "-") + part;
       if (!out_given && !profile_dir.empty()) s.out = "results/" + profile_dir;
       if (s.quick) {

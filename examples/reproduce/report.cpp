@@ -13,6 +13,17 @@
 
 namespace reproduce {
 
+namespace {
+/// DPB's width as the report's settings table names it.
+std::string width_text(const settings& s) {
+  std::ostringstream w;
+  if (s.radius == "constant") w << "α = " << s.alpha << " in every round (constant)";
+  else if (s.radius == "design") w << s.dpb.alpha_scale << "·α★_t (dpb::design_radius, valid at every batch of a run)";
+  else w << s.dpb.alpha_scale << "·α_t (Theorem 1)";
+  return w.str();
+}
+}  // namespace
+
 std::string num(double v, int digits) {
   if (std::isnan(v)) return "–";
   std::ostringstream s;
@@ -118,7 +129,8 @@ void write_report(const std::filesystem::path& file, const settings& s, const st
      << "| scenario schedules | " << (s.schedule_scale == 1.0 ? std::string("the paper's") : "scaled by " + num(s.schedule_scale, 2))
      << " |\n"
      << "| DPB | γ = " << s.dpb.gamma << ", λ = " << s.dpb.lambda << ", δ = " << s.dpb.delta << ", S = " << s.dpb.S
-     << ", D = " << s.dpb.D << ", c_μ = " << s.dpb.c_mu << ", width " << s.dpb.alpha_scale << "·α_t (Theorem 1) |\n"
+     << ", D = " << s.dpb.D << ", c_μ = " << s.dpb.c_mu << ", width "
+     << width_text(s) << " |\n"
      << "| baselines | M = " << s.samples << " posterior samples, burn-in " << s.burn_in << ", thinning " << s.thin
      << " |\n"
      << "| pools | Driver " << s.driver_trajectories << ", Tosser " << s.tosser_trajectories << ", Avoiding "

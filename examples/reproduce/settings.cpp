@@ -31,7 +31,8 @@ std::string fingerprint(const settings& s, const std::string& algorithm, const s
     << " schedule=" << s.schedule_scale << " set=" << set_name;
   if (algorithm == "DPB")
     f << " gamma=" << s.dpb.gamma << " lambda=" << s.dpb.lambda << " delta=" << s.dpb.delta << " S=" << s.dpb.S
-      << " D=" << s.dpb.D << " c_mu=" << s.dpb.c_mu << " alpha_scale=" << s.dpb.alpha_scale
+      << " D=" << s.dpb.D << " c_mu=" << s.dpb.c_mu << " radius=" << s.radius
+      << (s.radius == "constant" ? " alpha=" : " alpha_scale=") << (s.radius == "constant" ? s.alpha : s.dpb.alpha_scale)
       << (s.fid.random_first_batch ? " first_batch=random" : "") << (s.fid.normalise_theta ? " normalise_theta" : "");
   else
     f << " samples=" << s.samples << " burn_in=" << s.burn_in << " thin=" << s.thin

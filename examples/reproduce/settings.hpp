@@ -42,6 +42,11 @@ struct settings {
   std::size_t rounds = 0;  // 0: each scenario's own length
   Eigen::Index batch = 10;
   dpb::paper_dpb_settings dpb;  // the published code's values
+  // DPB's radius (--radius): "theorem1" (dpb.alpha_scale · α_t of Theorem 1, as published),
+  // "design" (dpb.alpha_scale · α★_t of dpb::design_radius, valid at every batch of a run at once)
+  // or "constant" (α_t = alpha in every round)
+  std::string radius = "theorem1";
+  double alpha = 0.0;
   fidelity fid;                 // paper text or published code, point by point
   // baselines (issue 4: the published code's values)
   Eigen::Index samples = 100;

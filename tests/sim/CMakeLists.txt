@@ -17,6 +17,11 @@ if(DPB_BUILD_EXAMPLES AND NOT DPB_SANITIZE)
            COMMAND ${CMAKE_COMMAND} -DREPRODUCE=$<TARGET_FILE:reproduce>
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/reproduce_profile -P ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_profile.cmake)
   set_tests_properties(sim_reproduce_profile PROPERTIES LABELS sim)
+  # DPB's radius (--radius theorem1|design|constant).
+  add_test(NAME sim_reproduce_radius
+           COMMAND ${CMAKE_COMMAND} -DREPRODUCE=$<TARGET_FILE:reproduce>
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/reproduce_radius -P ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_radius.cmake)
+  set_tests_properties(sim_reproduce_radius PROPERTIES LABELS sim)
 endif()
 
 # The reproduction on a trajectory set from a file (--pool-file), in the published .npz layout.

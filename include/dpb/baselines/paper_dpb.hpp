@@ -38,6 +38,20 @@ struct paper_dpb_settings {
   bool normalise_theta = false;
 };
 
+/// The bandit options of `settings` (λ, δ, S, D, c_μ, the first batch and θ̂'s rescaling), for a
+/// DPB with the published settings and a radius of one's own.
+inline bandit_options paper_dpb_options(const paper_dpb_settings& settings) {
+  bandit_options options;
+  options.lambda = settings.lambda;
+  options.delta = settings.delta;
+  options.S = settings.S;
+  options.D = settings.D;
+  options.c_mu = settings.c_mu;
+  options.first_batch_seed = settings.first_batch_seed;
+  options.normalise_theta = settings.normalise_theta;
+  return options;
+}
+
 /// `paper_dpb` on `pool` with `settings` (by default the published ones: γ = 0.99, λ = 1,
 /// δ = 0.7, S = 1, D = 1.4, c_μ = 0.2, width 0.5·α_t). Throws dpb::invalid_argument, as
 /// preference_bandit's constructor does, for a setting outside its range.
@@ -47,16 +61,8 @@ struct paper_dpb_settings {
 ///   learner.tell(queries, labels);                            // labels[i] = 1: A preferred
 ///   const Eigen::VectorXd& theta_hat = learner.theta_hat();
 inline paper_dpb make_paper_dpb(pair_pool pool, const paper_dpb_settings& settings = {}) {
-  bandit_options options;
-  options.lambda = settings.lambda;
-  options.delta = settings.delta;
-  options.S = settings.S;
-  options.D = settings.D;
-  options.c_mu = settings.c_mu;
-  options.first_batch_seed = settings.first_batch_seed;
-  options.normalise_theta = settings.normalise_theta;
   return paper_dpb(std::move(pool), geometric_discount{settings.gamma},
-                   scaled<theorem1_radius>{theorem1_radius{}, settings.alpha_scale}, options);
+                   scaled<theorem1_radius>{theorem1_radius{}, settings.alpha_scale}, paper_dpb_options(settings));
 }
 
 }  // namespace dpb
