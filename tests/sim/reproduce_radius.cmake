@@ -3,6 +3,7 @@
 # otherwise, the default results directory names the radius, the radii's results differ, and the
 # combinations that make no sense are refused before any work.
 # Usage: cmake -DREPRODUCE=<path> -DWORK=<dir> -P reproduce_radius.cmake
+cmake_policy(SET CMP0057 NEW)  # if(IN_LIST)
 file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}")
 set(args --quick --figure 3 --env driver --algorithms DPB --seeds 2 --threads 2 --no-progress --no-plots
