@@ -11,6 +11,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -197,7 +198,7 @@ TEST_CASE("Design radius: alpha(in, s) is the formula of proofs/design_radius.md
     CHECK(std::abs(dpb::design_radius(rounds).alpha(in, s) - double(ref)) <= 1e-14 * double(ref));
     const long double worst_noise =
         0.5L * std::sqrt(2.0L * std::log((long double)rounds / 0.05L) + 4.0L * std::log1p(1.44L * 19.5L / 8.0L));
-    const long double worst = (worst_noise + std::sqrt(2.0L) * 1.5L + std::sqrt(0.8L)) / 0.15L;
+    const long double worst = (worst_noise + std::sqrt(2.0L) * 1.5L + std::sqrt(std::min(1.0L, 1.44L * 0.8L / 2.0L) * 0.8L)) / 0.15L;
     CHECK(std::abs(dpb::design_radius(rounds).alpha(in) - double(worst)) <= 1e-14 * double(worst));
   }
   // A scaled design radius still reads the design; scaled Theorem 1 does not.
@@ -207,6 +208,145 @@ TEST_CASE("Design radius: alpha(in, s) is the formula of proofs/design_radius.md
   static_assert(!dpb::design_aware_radius<dpb::theorem1_radius>);
   CHECK(dpb::scaled<dpb::design_radius>(dpb::design_radius(600), 0.5).alpha(in, s) == 0.5 * dpb::design_radius(600).alpha(in, s));
   CHECK_THROWS_WITH(dpb::design_radius(0), Catch::Matchers::Contains("rounds = 0"));
+}
+
+TEST_CASE("Design radius, step 4: the drift bias is below sqrt(rho_t R_t) and below Lemma A1's tight bound, and attains it",
+          "[property][design_radius][drift]") {
+  // Deterministic inequalities: on random drifts (θ*_s anywhere in the ball, changing at random
+  // rounds, constant over the last N rounds as t ∈ 𝒯(γ) requires), with the bias
+  // B_t = Σ_a γ^a (μ(X_aᵀθ*_t) − μ(X_aᵀθ*_{t−a})) X_a, every trial must satisfy both.
+  std::mt19937_64 rng(run_seed(Catch::rngSeed() + 507, 0));
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::size_t trials = 0, above_design = 0, above_lemma = 0;
+  double max_ratio = 0.0, max_gain = 0.0, min_gain = 1e300;
+  for (const double gamma : {0.5, 0.8, 0.9, 0.95})
+    for (const double lambda : {0.1, 1.0, 10.0})
+      for (int rep = 0; rep < 40; ++rep) {
+        const Eigen::Index d = 1 + rep % 4;
+        const double S = 0.5 + 2.0 * unit(rng), D = 0.5 + 2.0 * unit(rng);
+        const std::size_t n = dpb::geometric_discount(gamma).effective_memory();
+        const std::size_t t = n + 1 + std::size_t(unit(rng) * 4.0 * double(n));
+        Eigen::MatrixXd x(d, Eigen::Index(t));
+        for (Eigen::Index s = 0; s < x.cols(); ++s) x.col(s) = D * unit(rng) * random_direction(d, rng);
+        std::vector<Eigen::VectorXd> theta(t);
+        Eigen::VectorXd current = S * std::sqrt(unit(rng)) * random_direction(d, rng);
+        for (std::size_t s = 0; s < t; ++s) {
+          if (s + n < t && unit(rng) < 0.1) current = S * std::sqrt(unit(rng)) * random_direction(d, rng);
+          theta[s] = current;
+        }
+        Eigen::MatrixXd v = lambda * Eigen::MatrixXd::Identity(d, d), old = Eigen::MatrixXd::Zero(d, d);
+        Eigen::VectorXd bias = Eigen::VectorXd::Zero(d);
+        double range = 0.0, tail = 0.0;
+        for (std::size_t s = 0; s < t; ++s) {
+          const std::size_t age = t - 1 - s;
+          const double w = std::pow(gamma, double(age));
+          v += w * x.col(Eigen::Index(s)) * x.col(Eigen::Index(s)).transpose();
+          bias += w * (dpb::logistic_link::mean(x.col(Eigen::Index(s)).dot(theta.back())) -
+                       dpb::logistic_link::mean(x.col(Eigen::Index(s)).dot(theta[s]))) * x.col(Eigen::Index(s));
+          if (age >= n) {
+            old += w * x.col(Eigen::Index(s)) * x.col(Eigen::Index(s)).transpose();
+            const double r = 2.0 * dpb::logistic_link::mean(S * x.col(Eigen::Index(s)).norm()) - 1.0;
+            range += w * r * r;
+            tail += w;
+          }
+        }
+        const Eigen::LLT<Eigen::MatrixXd> llt(v);
+        const Eigen::MatrixXd y = llt.matrixL().solve(old);
+        const double rho = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(
+                               Eigen::MatrixXd(llt.matrixL().solve(y.transpose())), Eigen::EigenvaluesOnly)
+                               .eigenvalues()(d - 1);
+        const double norm = inv_norm(llt, bias), design = std::sqrt(rho * range);
+        const double lemma = 2.0 * 0.25 * S * D * D * tail / std::sqrt(lambda);  // Lemma A1, k_μ = 1/4, finite t
+        ++trials;
+        above_design += norm > design * (1.0 + 1e-12);
+        above_lemma += design > lemma * (1.0 + 1e-12);
+        max_ratio = std::max(max_ratio, norm / design);
+        max_gain = std::max(max_gain, design / lemma);
+        min_gain = std::min(min_gain, design / lemma);
+      }
+  std::ostringstream report;
+  report << trials << " random drifts: largest |B_t|_{V^-1} / sqrt(rho R) = " << max_ratio
+         << "; sqrt(rho R) / (2 k_mu S D^2 tail / sqrt(lambda)) from " << min_gain << " to " << max_gain;
+  INFO(report.str());
+  CHECK(above_design == 0);
+  CHECK(above_lemma == 0);
+
+  // Attainment: X_s = D e₁, θ* = −S e₁ up to t − N and +S e₁ after; then B_t, V_t and V^old_t
+  // share the direction e₁ and ‖B_t‖_{V⁻¹} = √(ρ_t R_t) exactly, at any S, D, λ.
+  for (const double S : {0.3, 1.0}) {
+    const double gamma = 0.95, D = 1.4, lambda = 1.0;
+    const std::size_t n = dpb::geometric_discount(gamma).effective_memory(), t = 3 * n;
+    double v = lambda, old = 0.0, bias = 0.0, range = 0.0;
+    const double r = dpb::logistic_link::mean(S * D) - dpb::logistic_link::mean(-S * D);
+    for (std::size_t age = 0; age < t; ++age) {
+      const double w = std::pow(gamma, double(age));
+      v += w * D * D;
+      if (age >= n) old += w * D * D, bias += w * r * D, range += w * r * r;
+    }
+    const double ratio = (bias / std::sqrt(v)) / std::sqrt(old / v * range);
+    CAPTURE(S, ratio);
+    CHECK(std::abs(ratio - 1.0) <= 1e-12);
+  }
+  WARN(report.str());
+}
+
+TEST_CASE("Design radius: why the score keeps the norm |X|_{V^-1}: G >= c V does not give G^-1 W G^-1 <= c^-2 V^-1 W V^-1",
+          "[property][design_radius]") {
+  // The V⁻¹WV⁻¹ norm of Russac et al. would need the curvature comparison below, which Step 4's
+  // c_μ V ⪯ G does not give: M ↦ M⁻¹WM⁻¹ is not monotone. V = I, c = 1, G = [[3, 2], [2, 3]] ⪰ I
+  // (eigenvalues 1 and 5), W = diag(1, 0): V⁻¹WV⁻¹ − G⁻¹WG⁻¹ has the eigenvalue below 0.
+  Eigen::Matrix2d g, w;
+  g << 3, 2, 2, 3;
+  w << 1, 0, 0, 0;
+  const Eigen::Matrix2d v = Eigen::Matrix2d::Identity();
+  CHECK(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(g - v).eigenvalues().minCoeff() >= -1e-15);
+  const Eigen::Matrix2d gi = g.llt().solve(Eigen::Matrix2d::Identity());
+  const Eigen::Matrix2d difference = w - gi * w * gi;
+  CHECK(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(difference).eigenvalues().minCoeff() < -0.1);
+  // For X = e₂ the V⁻¹WV⁻¹ width is 0 and the G⁻¹WG⁻¹ width 0.4: no constant relates them.
+  const Eigen::Vector2d e2(0, 1);
+  CHECK(e2.dot(w * e2) == 0.0);
+  CHECK(std::sqrt(e2.dot(gi * w * gi * e2)) == Approx(0.4).epsilon(1e-12));
+}
+
+TEST_CASE("Design radius: a saved and loaded bandit continues identically, and a refused tell changes nothing",
+          "[property][design_radius]") {
+  std::mt19937_64 rng(run_seed(Catch::rngSeed() + 508, 0));
+  const Eigen::MatrixXd pool = random_pool(4, 60, 1.0, rng);
+  const Eigen::VectorXd theta = random_direction(4, rng);
+  using bandit_type =
+      dpb::preference_bandit<dpb::logistic_link, dpb::geometric_discount, dpb::design_radius, dpb::fixed_pool>;
+  const auto make = [&] { return bandit_type(dpb::fixed_pool(pool), dpb::geometric_discount(0.9), dpb::design_radius(400)); };
+  bandit_type a = make();
+  for (int round = 0; round < 30; ++round) {
+    const std::vector<dpb::query> batch = a.ask(5);
+    std::vector<int> labels;
+    for (const dpb::query& q : batch) labels.push_back(draw_label(dpb::logistic_link{}, q.x, theta, rng));
+    a.tell(batch, labels);
+  }
+  std::stringstream state;
+  dpb::save(a, state);
+  bandit_type b = make();
+  dpb::load(b, state);
+  CHECK(b.alpha() == a.alpha());
+  const double before = a.alpha();
+  std::vector<dpb::query> bad = a.ask(2);
+  bad[1].x(0) = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS(a.tell(bad, std::vector<int>{1, 0}));
+  CHECK(a.alpha() == before);
+  for (int round = 0; round < 20; ++round) {
+    const std::vector<dpb::query> qa = a.ask(5), qb = b.ask(5);
+    std::vector<int> labels;
+    for (std::size_t i = 0; i < qa.size(); ++i) {
+      REQUIRE(qa[i].index == qb[i].index);
+      REQUIRE(qa[i].score == qb[i].score);
+      labels.push_back(draw_label(dpb::logistic_link{}, qa[i].x, theta, rng));
+    }
+    a.tell(qa, labels);
+    b.tell(qb, labels);
+  }
+  CHECK(a.alpha() == b.alpha());
+  CHECK(a.theta_hat() == b.theta_hat());
 }
 
 TEST_CASE("Design radius: the bandit hands it the statistics of every answer, summed in long double",
@@ -336,7 +476,7 @@ TEST_CASE("Design radius: the width at the published settings is below half of T
   c.delta = 0.7;
   c.changes = 1;
   c.batch = 10;
-  std::vector<double> each, all;
+  std::vector<double> each, all, noise, prior, drift_term, total, theorem1;
   std::map<std::size_t, std::vector<double>> at;
   for (std::size_t i = 0; i < 20; ++i) {
     std::mt19937_64 rng(run_seed(Catch::rngSeed() + 505, i));
@@ -354,6 +494,14 @@ TEST_CASE("Design radius: the width at the published settings is below half of T
       each.push_back(dpb::design_radius(1).alpha(in, bandit.design_statistics()) / th1);
       all.push_back(dpb::design_radius(c.T).alpha(in, bandit.design_statistics()) / th1);
       at[t].push_back(each.back());
+      if (t == c.T) {  // the three terms of α★_t (δ) over c_μ, against Theorem 1's at the same t
+        const dpb::design_statistics s = bandit.design_statistics();
+        noise.push_back(0.5 * std::sqrt(2.0 * std::log(1.0 / in.delta) + s.log_det_squared) / in.c_mu);
+        prior.push_back(in.lambda * in.S / std::sqrt(s.min_eigenvalue) / in.c_mu);
+        drift_term.push_back(std::sqrt(s.old_share * s.old_range) / in.c_mu);
+        total.push_back(dpb::design_radius(1).alpha(in, s));
+        theorem1.push_back(th1);
+      }
     }
   }
   std::ostringstream report;
@@ -361,7 +509,10 @@ TEST_CASE("Design radius: the width at the published settings is below half of T
          << quantile(each, 0.5) << ", max " << quantile(each, 1.0) << "; for all t <= 600 (delta/600): min "
          << quantile(all, 0.0) << ", median " << quantile(all, 0.5) << ", max " << quantile(all, 1.0) << ". Along t:";
   for (const std::size_t t : {10, 50, 100, 200, 300, 460, 600}) report << " t=" << t << ": " << quantile(at[t], 0.5);
+  report << ". At t = 600 (means): alpha* = " << mean(total) << " = noise " << mean(noise) << " + prior " << mean(prior)
+         << " + drift " << mean(drift_term) << "; Theorem 1 alpha_t = " << mean(theorem1);
   INFO(report.str());
+  for (std::size_t i = 0; i < total.size(); ++i) CHECK(std::abs(noise[i] + prior[i] + drift_term[i] - total[i]) <= 1e-12 * total[i]);
   CHECK(quantile(each, 1.0) <= 0.5);
   CHECK(quantile(all, 1.0) < 1.0);
   WARN(report.str());

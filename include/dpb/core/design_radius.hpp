@@ -5,6 +5,7 @@
 #include <dpb/core/concepts.hpp>
 #include <dpb/core/error.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 
@@ -18,7 +19,8 @@ namespace dpb {
 /// score of eq. (4) is unchanged: the norm is still ‖X‖_{V_t⁻¹}. At the published settings it
 /// is 0.28–0.31 of Theorem 1's α_t at a fixed round (docs/theory.md).
 /// Models `design_aware_radius`; `alpha(in)` alone is the same bound with every statistic at its
-/// worst case (ln det(W_t/λ) ≤ d ln(1 + D² W_t/(dλ)), λ_min ≥ λ, ρ_t ≤ 1, R_t ≤ Σ_{a≥N} w(a)).
+/// worst case (ln det(W_t/λ) ≤ d ln(1 + D² W_t/(dλ)), λ_min ≥ λ, ρ_t ≤ min(1, D² Σ_{a≥N} w(a)/λ),
+/// R_t ≤ Σ_{a≥N} w(a)).
 ///
 ///     using valid = dpb::preference_bandit<dpb::logistic_link, dpb::geometric_discount, dpb::design_radius>;
 ///     valid bandit(dpb::pair_pool::halves(phi), dpb::geometric_discount{0.99},
@@ -46,7 +48,7 @@ class design_radius {
     design_statistics worst;
     worst.log_det_squared = d * std::log1p(in.D * in.D * in.weight_sum / (d * in.lambda));
     worst.min_eigenvalue = in.lambda;
-    worst.old_share = 1.0;
+    worst.old_share = std::min(1.0, in.D * in.D * in.tail_weight / in.lambda);  // ρ ≤ tr V^old / λ_min(V)
     worst.old_range = in.tail_weight;
     return alpha(in, worst);
   }
