@@ -2,6 +2,7 @@
 // once, warm-started, over the newest 917 answers and the Taylor model of the older ones). Each iteration restores the learner at round t first, so every batch is
 // timed at the same t; `restore` times that copy alone. With --dpb_export=DIR it instead writes
 // each problem (history, V, θ̂, the batch) and dpb's θ̂ after the batch for bench/reference.
+// `design_statistics` times what dpb::design_radius adds to each ask at round t.
 #include "npy.hpp"
 
 #include <dpb/dpb.hpp>
@@ -80,6 +81,15 @@ void restore(benchmark::State& state, Discount discount) {
   }
 }
 
+/// What a `design_aware_radius` (dpb::design_radius) adds to each ask: the design statistics of
+/// the answers kept at round t.
+template <class Discount>
+void statistics(benchmark::State& state, Discount discount) {
+  const auto p = at_round(discount, state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(p.learner.design_statistics());
+  state.counters["history"] = double(p.learner.history().size());
+}
+
 const std::vector<std::int64_t> geometric_rounds = {390, 1000, 3000, 10000, 100000};
 const std::vector<std::int64_t> undiscounted_rounds = {390, 1000, 10000};
 
@@ -136,12 +146,19 @@ void register_benchmarks() {
     benchmark::RegisterBenchmark("restore_geometric", restore<dpb::geometric_discount>, dpb::geometric_discount{0.99})
         ->Arg(t)
         ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark("design_statistics_geometric", statistics<dpb::geometric_discount>,
+                                 dpb::geometric_discount{0.99})
+        ->Arg(t)
+        ->Unit(benchmark::kMicrosecond);
   }
   for (const auto t : undiscounted_rounds) {
     benchmark::RegisterBenchmark("tell_undiscounted", tell<dpb::no_discount>, dpb::no_discount{})
         ->Arg(t)
         ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark("restore_undiscounted", restore<dpb::no_discount>, dpb::no_discount{})
+        ->Arg(t)
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark("design_statistics_undiscounted", statistics<dpb::no_discount>, dpb::no_discount{})
         ->Arg(t)
         ->Unit(benchmark::kMicrosecond);
   }

@@ -469,7 +469,9 @@ TEST_CASE("Design radius: the bound holds at the published gamma and D, in batch
 TEST_CASE("Design radius: the width at the published settings is below half of Theorem 1's at every round",
           "[property][design_radius][tightness]") {
   // The published constants (γ = 0.99, λ = 1, δ = 0.7, S = 1, D = 1.4, c_μ = 0.2; d = 4, b = 10,
-  // T = 600) on a drifting person; both radii evaluated on the same design at every round.
+  // T = 600) on a drifting person; both radii evaluated on the same design after every batch, the
+  // design radius for one round (δ) and for the 60 asks of the run at once (δ/60, as the
+  // reproduction builds it).
   config c;
   c.gamma = 0.99;
   c.D = 1.4;
@@ -492,7 +494,7 @@ TEST_CASE("Design radius: the width at the published settings is below half of T
       const dpb::radius_inputs in = bandit.radius_in();
       const double th1 = dpb::theorem1_radius{}.alpha(in);
       each.push_back(dpb::design_radius(1).alpha(in, bandit.design_statistics()) / th1);
-      all.push_back(dpb::design_radius(c.T).alpha(in, bandit.design_statistics()) / th1);
+      all.push_back(dpb::design_radius(c.T / c.batch).alpha(in, bandit.design_statistics()) / th1);
       at[t].push_back(each.back());
       if (t == c.T) {  // the three terms of α★_t (δ) over c_μ, against Theorem 1's at the same t
         const dpb::design_statistics s = bandit.design_statistics();
@@ -506,7 +508,7 @@ TEST_CASE("Design radius: the width at the published settings is below half of T
   }
   std::ostringstream report;
   report << "published settings, 20 runs: alpha*/alpha_t for each t: min " << quantile(each, 0.0) << ", median "
-         << quantile(each, 0.5) << ", max " << quantile(each, 1.0) << "; for all t <= 600 (delta/600): min "
+         << quantile(each, 0.5) << ", max " << quantile(each, 1.0) << "; at every batch's ask at once (delta/60): min "
          << quantile(all, 0.0) << ", median " << quantile(all, 0.5) << ", max " << quantile(all, 1.0) << ". Along t:";
   for (const std::size_t t : {10, 50, 100, 200, 300, 460, 600}) report << " t=" << t << ": " << quantile(at[t], 0.5);
   report << ". At t = 600 (means): alpha* = " << mean(total) << " = noise " << mean(noise) << " + prior " << mean(prior)

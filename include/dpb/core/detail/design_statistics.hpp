@@ -27,7 +27,12 @@ design_statistics measure_design(const observation_history& history, const Disco
   const std::size_t memory = discount.effective_memory();
   const Eigen::Index old = memory >= std::size_t(n) ? 0 : n - Eigen::Index(memory);  // answers of age ≥ N
   Eigen::VectorXd w(n);  // w(age) of each kept answer, oldest first
-  for (Eigen::Index s = 0; s < n; ++s) w(s) = discount.weight(std::size_t(n - 1 - s));
+  if constexpr (geometric_discount_scheme<Discount>) {  // decay^age by recurrence, as V_t is built
+    double weight = 1.0;
+    for (Eigen::Index s = n - 1; s >= 0; --s, weight *= discount.decay()) w(s) = weight;
+  } else {
+    for (Eigen::Index s = 0; s < n; ++s) w(s) = discount.weight(std::size_t(n - 1 - s));
+  }
   const auto x = history.queries();
 
   design_statistics out;
@@ -35,9 +40,9 @@ design_statistics measure_design(const observation_history& history, const Disco
   if (decay_of(discount) == 1.0) {
     squared = v;  // w(a) ∈ {0, 1} on the kept answers: W_t = V_t
   } else {
-    const Eigen::MatrixXd xw = x * w.asDiagonal();
     squared = lambda * Eigen::MatrixXd::Identity(d, d);
-    squared.noalias() += xw * xw.transpose();
+    squared.selfadjointView<Eigen::Lower>().rankUpdate(x * w.asDiagonal());
+    squared.triangularView<Eigen::StrictlyUpper>() = squared.transpose();
   }
   const Eigen::LLT<Eigen::MatrixXd> w_llt(squared / lambda);
   if (w_llt.info() != Eigen::Success) throw numerical_error("dpb: the squared-weight design W_t is not positive definite");
@@ -45,11 +50,14 @@ design_statistics measure_design(const observation_history& history, const Disco
   out.min_eigenvalue = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(v, Eigen::EigenvaluesOnly).eigenvalues()(0);
 
   if (old > 0) {
-    const Eigen::VectorXd root = w.head(old).cwiseSqrt();
-    const Eigen::MatrixXd xo = x.leftCols(old) * root.asDiagonal();  // V^old = xo xoᵀ
-    const Eigen::MatrixXd y = v_llt.matrixL().solve(xo);            // L⁻¹ xo: ρ = ‖L⁻¹ xo‖₂²
-    out.old_share = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(y * y.transpose(), Eigen::EigenvaluesOnly)
-                        .eigenvalues()(d - 1);
+    const Eigen::MatrixXd xo = x.leftCols(old) * w.head(old).cwiseSqrt().asDiagonal();
+    Eigen::MatrixXd v_old = Eigen::MatrixXd::Zero(d, d);
+    v_old.selfadjointView<Eigen::Lower>().rankUpdate(xo);  // V^old = xo xoᵀ
+    v_old.triangularView<Eigen::StrictlyUpper>() = v_old.transpose();
+    // ρ = λ_max(L⁻¹ V^old L⁻ᵀ) with V_t = L Lᵀ
+    const Eigen::MatrixXd y = v_llt.matrixL().solve(v_old);
+    const Eigen::MatrixXd m = v_llt.matrixL().solve(y.transpose());
+    out.old_share = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m, Eigen::EigenvaluesOnly).eigenvalues()(d - 1);
     for (Eigen::Index s = 0; s < old; ++s) {
       const double range = 2.0 * link.mean(S * x.col(s).norm()) - 1.0;  // μ(r) − μ(−r), as μ(−r) = 1 − μ(r)
       out.old_range += w(s) * range * range;
