@@ -136,8 +136,22 @@ const std::array rules{
     rule{"algorithm", "an algorithm of this build", reach::experiment, false,
          [](draft& d, const json& v) { return listed(v, available_algorithms(), d.algorithm); }},
     rule{"gamma", "a number in (0, 1)", reach::dpb, true, [](draft& d, const json& v) { return in_unit(v, d.s.dpb.gamma); }},
+    // Before alpha_scale: a design radius runs at full width unless alpha_scale says otherwise.
+    rule{"radius", "theorem1, design or constant", reach::dpb, false,
+         [](draft& d, const json& v) {
+           if (!one_of(v, {"theorem1", "design", "constant"}, d.s.radius)) return false;
+           if (d.s.radius == "design") d.s.dpb.alpha_scale = 1.0;
+           return true;
+         }},
     rule{"alpha_scale", "a number > 0", reach::dpb, true,
          [](draft& d, const json& v) { return positive(v, d.s.dpb.alpha_scale); }},
+    rule{"alpha", "a number >= 0 (the width of radius constant)", reach::dpb, true,
+         [](draft& d, const json& v) {
+           const auto x = real(v);
+           if (!x || !(*x >= 0.0)) return false;
+           d.s.alpha = *x;
+           return true;
+         }},
     rule{"lambda", "a number > 0", reach::dpb, true, [](draft& d, const json& v) { return positive(v, d.s.dpb.lambda); }},
     rule{"delta", "a number in (0, 1)", reach::dpb, true, [](draft& d, const json& v) { return in_unit(v, d.s.dpb.delta); }},
     rule{"S", "a number > 0", reach::dpb, true, [](draft& d, const json& v) { return positive(v, d.s.dpb.S); }},
@@ -348,6 +362,12 @@ sweep read_sweep(const fs::path& file, const settings& base) {
                                         "with env, in fixed or grid");
   if (given("scenario") && !given("env"))
     throw dpb::invalid_argument(where + ": scenario needs env; allowed: " + join(available_envs()));
+  bool constant = fixed.count("radius") > 0 && fixed.at("radius") == json("constant");
+  for (std::size_t i = 0; i < w.grid.size(); ++i)
+    if (w.grid[i] == "radius")
+      for (const json& v : values[i]) constant = constant || v == json("constant");
+  if (constant && !given("alpha"))
+    throw dpb::invalid_argument(where + ": radius constant needs alpha (its width in every round), in fixed or grid");
 
   // Seeds: a count n (seeds 0 … n−1) or a list.
   for (unsigned k = 0; k < s0.seeds; ++k) w.seeds.push_back(k);

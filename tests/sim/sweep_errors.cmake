@@ -25,7 +25,7 @@ function(refused text pattern)
 endfunction()
 
 refused("{${ok_fixed}, \"grid\": {\"gama\": [0.9]}}"
-        "unknown setting grid\\.gama; allowed: profile, figure, scenario, env, algorithm, gamma, alpha_scale")
+        "unknown setting grid\\.gama; allowed: profile, figure, scenario, env, algorithm, gamma, radius, alpha_scale, alpha, lambda")
 refused("{${ok_fixed}, \"grid\": {}}" "grid is empty; a sweep needs at least one setting with a list of values")
 refused("{${ok_fixed}}" "grid is empty")
 refused("{${ok_fixed}, \"grid\": {\"gamma\": []}}" "grid\\.gamma = \\[\\] must be a non-empty list of values")
@@ -34,6 +34,11 @@ refused("{${ok_fixed}, \"grid\": {\"gamma\": [0.9, 1.5]}}" "grid\\.gamma = 1\\.5
 refused("{${ok_fixed}, \"grid\": {\"gamma\": [0.9, \"0.95\"]}}" "grid\\.gamma = \"0\\.95\" is not allowed; allowed: a number in \\(0, 1\\)")
 refused("{${ok_fixed}, \"grid\": {\"gamma\": [0.9, 0.9]}}" "grid\\.gamma lists 0\\.9 twice")
 refused("{${ok_fixed}, \"grid\": {\"lambda\": [-1]}}" "grid\\.lambda = -1 is not allowed; allowed: a number > 0")
+refused("{${ok_fixed}, \"grid\": {\"radius\": [\"design\", \"wide\"]}}"
+        "grid\\.radius = \"wide\" is not allowed; allowed: theorem1, design or constant")
+refused("{${ok_fixed}, \"grid\": {\"radius\": [\"design\", \"constant\"]}}"
+        "radius constant needs alpha \\(its width in every round\\), in fixed or grid")
+refused("{${ok_fixed}, \"grid\": {\"alpha\": [0.5, -1]}}" "grid\\.alpha = -1 is not allowed; allowed: a number >= 0")
 refused("{${ok_fixed}, \"grid\": {\"batch\": [10, 2.5]}}" "grid\\.batch = 2\\.5 is not allowed; allowed: an integer >= 1")
 refused("{${ok_fixed}, \"grid\": {\"trajectories\": [201]}}" "grid\\.trajectories = 201 is not allowed; allowed: an even integer >= 2")
 refused("{${ok_fixed}, \"grid\": {\"algorithm\": [\"DPB\", \"Oracle\"]}}"
