@@ -5,6 +5,7 @@
 #include "bindings.hpp"
 
 #include <dpb/core/constant_radius.hpp>
+#include <dpb/core/design_radius.hpp>
 #include <dpb/core/geometric_discount.hpp>
 #include <dpb/core/no_discount.hpp>
 #include <dpb/core/preference_bandit.hpp>
@@ -54,6 +55,9 @@ std::unique_ptr<bandit_learner> build(const bandit_spec& s, const any_pool& pool
 template <class Link, class Discount>
 std::unique_ptr<bandit_learner> with_radius(const bandit_spec& s, const any_pool& pool, Discount discount) {
   if (s.radius == "constant") return build<Link>(s, pool, discount, dpb::constant_radius{*s.alpha});
+  if (s.radius == "design")
+    return build<Link>(s, pool, discount,
+                       dpb::scaled<dpb::design_radius>{dpb::design_radius{s.rounds.value_or(1)}, s.alpha_scale.value_or(1.0)});
   const double scale = s.alpha_scale.value_or(0.5);
   if (scale == 1.0) return build<Link>(s, pool, discount, dpb::theorem1_radius{});
   return build<Link>(s, pool, discount, dpb::scaled<dpb::theorem1_radius>{dpb::theorem1_radius{}, scale});

@@ -171,10 +171,10 @@ struct learner_ref {
 struct bandit_spec {
   std::string link = "logistic";        // logistic | probit
   std::string discount = "geometric";   // geometric | none | sliding_window
-  std::string radius = "theorem1";      // theorem1 | constant
+  std::string radius = "theorem1";      // theorem1 | design | constant
   std::optional<double> gamma;          // geometric only; default 0.99
   std::optional<std::size_t> window;    // sliding_window only; required there
-  std::optional<double> alpha_scale;    // theorem1 only; default 0.5
+  std::optional<double> alpha_scale;    // theorem1 (default 0.5) and design (default 1)
   std::optional<double> alpha;          // constant only; required there
   double lambda = 1.0;
   double delta = 0.7;
@@ -184,6 +184,7 @@ struct bandit_spec {
   std::optional<std::size_t> exact_answers;
   std::optional<std::uint64_t> first_batch_seed;
   bool normalise_theta = false;
+  std::optional<std::size_t> rounds;    // design only; default 1
 };
 
 /// The compiled composition that `spec` names on `pool` (bandit_logistic.cpp, bandit_probit.cpp).

@@ -54,8 +54,8 @@ void check_spec(const bandit_spec& s) {
     refuse(who + ": link", "= '" + s.link + "' must be 'logistic' or 'probit'");
   if (s.discount != "geometric" && s.discount != "none" && s.discount != "sliding_window")
     refuse(who + ": discount", "= '" + s.discount + "' must be 'geometric', 'none' or 'sliding_window'");
-  if (s.radius != "theorem1" && s.radius != "constant")
-    refuse(who + ": radius", "= '" + s.radius + "' must be 'theorem1' or 'constant'");
+  if (s.radius != "theorem1" && s.radius != "design" && s.radius != "constant")
+    refuse(who + ": radius", "= '" + s.radius + "' must be 'theorem1', 'design' or 'constant'");
   if (s.gamma && s.discount != "geometric")
     refuse(who + ": gamma", "= " + optional_text(s.gamma) + " is given but discount = '" + s.discount +
                                 "' has no gamma (only 'geometric' has)");
@@ -67,9 +67,13 @@ void check_spec(const bandit_spec& s) {
   if (s.alpha && s.radius != "constant")
     refuse(who + ": alpha", "= " + optional_text(s.alpha) + " is given but radius = '" + s.radius +
                                 "' computes alpha_t itself (give alpha_scale to scale it)");
-  if (s.alpha_scale && s.radius != "theorem1")
+  if (s.alpha_scale && s.radius == "constant")
     refuse(who + ": alpha_scale", "= " + optional_text(s.alpha_scale) + " is given but radius = '" + s.radius +
                                       "' (a constant radius is alpha itself)");
+  if (s.rounds && s.radius != "design")
+    refuse(who + ": rounds", "= " + std::to_string(*s.rounds) + " is given but radius = '" + s.radius +
+                                 "' (only 'design' holds at a number of rounds at once)");
+  if (s.rounds && *s.rounds < 1) refuse(who + ": rounds", "= 0 must be >= 1");
   if (s.alpha_scale && (!std::isfinite(*s.alpha_scale) || !(*s.alpha_scale > 0.0)))
     refuse(who + ": alpha_scale", "= " + optional_text(s.alpha_scale) + " must be finite and > 0");
 }
@@ -81,11 +85,13 @@ struct bandit_object : learner_object {
 
 py::tuple spec_tuple(const bandit_spec& s) {
   return py::make_tuple(s.link, s.discount, s.radius, s.gamma, s.window, s.alpha_scale, s.alpha, s.lambda, s.delta, s.S,
-                        s.D, s.c_mu, s.exact_answers, s.first_batch_seed, s.normalise_theta);
+                        s.D, s.c_mu, s.exact_answers, s.first_batch_seed, s.normalise_theta, s.rounds);
 }
 
 bandit_spec spec_from(const py::tuple& t) {
-  if (t.size() != 15) throw dpb::format_error("dpb.Bandit: a pickled state with " + std::to_string(t.size()) + " settings, not 15");
+  // 15 settings: pickled before `rounds` existed.
+  if (t.size() != 15 && t.size() != 16)
+    throw dpb::format_error("dpb.Bandit: a pickled state with " + std::to_string(t.size()) + " settings, not 16");
   bandit_spec s;
   s.link = t[0].cast<std::string>();
   s.discount = t[1].cast<std::string>();
@@ -102,6 +108,7 @@ bandit_spec spec_from(const py::tuple& t) {
   s.exact_answers = t[12].cast<std::optional<std::size_t>>();
   s.first_batch_seed = t[13].cast<std::optional<std::uint64_t>>();
   s.normalise_theta = t[14].cast<bool>();
+  if (t.size() == 16) s.rounds = t[15].cast<std::optional<std::size_t>>();
   return s;
 }
 
@@ -149,11 +156,15 @@ Args:
     link: 'logistic' (the paper's μ) or 'probit'.
     discount: 'geometric' (weight γ^age, the paper's), 'none' (every answer weighs 1), or
         'sliding_window' (the newest ``window`` answers weigh 1).
-    radius: 'theorem1' (α_t of Theorem 1, times ``alpha_scale``) or 'constant' (α_t = ``alpha``).
+    radius: 'theorem1' (α_t of Theorem 1, times ``alpha_scale``), 'design' (α★_t of
+        dpb::design_radius, valid at ``rounds`` rounds at once, times ``alpha_scale``;
+        proofs/design_radius.md) or 'constant' (α_t = ``alpha``).
     gamma: γ ∈ (0, 1) of 'geometric'; default 0.99. Refused with another discount.
     window: W ≥ 1 of 'sliding_window'; required there, refused otherwise.
-    alpha_scale: the factor on Theorem 1's α_t; default 0.5, the published experiments' width
-        (1 gives Theorem 1 itself). Refused with radius='constant'.
+    alpha_scale: the factor on the radius; with 'theorem1' default 0.5, the published experiments'
+        width (1 gives Theorem 1 itself); with 'design' default 1. Refused with radius='constant'.
+    rounds: with radius='design', the number of rounds n the bound must hold at simultaneously
+        (δ/n each; e.g. the number of asks of a run); default 1. Refused with another radius.
     alpha: α of radius='constant'; required there, refused otherwise.
     lam: λ > 0, the regulariser of eq. (5) and V_0 = λI.
     delta: δ ∈ (0, 1) of Theorem 1 (the published 0.7 by default).
@@ -286,15 +297,17 @@ dpb.InvalidArgument for a state of other settings; on any error the learner is u
                        std::optional<double> gamma, std::optional<std::size_t> window, std::optional<double> alpha_scale,
                        std::optional<double> alpha, double lam, double delta, double S, std::optional<double> D,
                        std::optional<double> c_mu, std::optional<std::size_t> exact_answers,
-                       std::optional<std::uint64_t> first_batch_seed, bool normalise_theta) {
+                       std::optional<std::uint64_t> first_batch_seed, bool normalise_theta,
+                       std::optional<std::size_t> rounds) {
              return new_bandit(std::move(pool), bandit_spec{std::move(link), std::move(discount), std::move(radius), gamma,
                                                             window, alpha_scale, alpha, lam, delta, S, D, c_mu,
-                                                            exact_answers, first_batch_seed, normalise_theta});
+                                                            exact_answers, first_batch_seed, normalise_theta, rounds});
            }),
            "pool"_a, py::kw_only(), "link"_a = "logistic", "discount"_a = "geometric", "radius"_a = "theorem1",
            "gamma"_a = py::none(), "window"_a = py::none(), "alpha_scale"_a = py::none(), "alpha"_a = py::none(),
            "lam"_a = 1.0, "delta"_a = 0.7, "S"_a = 1.0, "D"_a = py::none(), "c_mu"_a = py::none(),
-           "exact_answers"_a = py::none(), "first_batch_seed"_a = py::none(), "normalise_theta"_a = false)
+           "exact_answers"_a = py::none(), "first_batch_seed"_a = py::none(), "normalise_theta"_a = false,
+           "rounds"_a = py::none())
       .def_property_readonly(
           "alpha", [](bandit_object& self) { return without_gil(*self.impl, [&](learner&) { return self.bandit().alpha(); }); },
           "α_t, the width of eq. (4) at the current round (the radius's value, scaled).")
@@ -323,7 +336,7 @@ dpb.InvalidArgument for a state of other settings; on any error the learner is u
                             "window"_a = s.window, "alpha_scale"_a = s.alpha_scale, "alpha"_a = s.alpha, "lam"_a = s.lambda,
                             "delta"_a = s.delta, "S"_a = s.S, "D"_a = s.D, "c_mu"_a = s.c_mu,
                             "exact_answers"_a = s.exact_answers, "first_batch_seed"_a = s.first_batch_seed,
-                            "normalise_theta"_a = s.normalise_theta);
+                            "normalise_theta"_a = s.normalise_theta, "rounds"_a = s.rounds);
           },
           "The constructor's keyword arguments, as given (None where a default applies).")
       .def(py::pickle(

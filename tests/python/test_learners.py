@@ -91,7 +91,8 @@ def test_max_regret_queries_are_off_pool_and_need_the_batch(pool):
 def test_compositions(pool, phi):
     for link in ("logistic", "probit"):
         for discount, extra in (("geometric", dict(gamma=0.95)), ("none", {}), ("sliding_window", dict(window=20))):
-            for radius, more in (("theorem1", dict(alpha_scale=1.0)), ("theorem1", {}), ("constant", dict(alpha=0.3))):
+            for radius, more in (("theorem1", dict(alpha_scale=1.0)), ("theorem1", {}), ("constant", dict(alpha=0.3)),
+                                 ("design", {}), ("design", dict(rounds=40, alpha_scale=0.5))):
                 for p in (pool, dpb.FixedPool(pool.candidates)):
                     bandit = dpb.Bandit(p, link=link, discount=discount, radius=radius, **extra, **more)
                     batch = bandit.ask(5)
@@ -104,6 +105,26 @@ def test_compositions(pool, phi):
     half = dpb.Bandit(pool)
     full = dpb.Bandit(pool, alpha_scale=1.0)
     assert half.alpha == 0.5 * full.alpha
+
+
+def test_design_radius_reads_the_design_and_is_narrower(pool):
+    # The same answers to three bandits that differ only in the radius: the design radius is
+    # never wider than Theorem 1's (proofs/design_radius.md, Theorem 3 (3)), grows with rounds,
+    # and scales with alpha_scale.
+    theorem1 = dpb.Bandit(pool, gamma=0.9, alpha_scale=1.0)
+    each = dpb.Bandit(pool, gamma=0.9, radius="design")
+    many = dpb.Bandit(pool, gamma=0.9, radius="design", rounds=100)
+    half = dpb.Bandit(pool, gamma=0.9, radius="design", rounds=100, alpha_scale=0.5)
+    for _ in range(10):
+        batch = theorem1.ask(5)
+        labels = labels_for(batch, THETA)
+        for b in (theorem1, each, many, half):
+            b.tell(batch.indices, labels)
+        assert each.alpha < many.alpha < theorem1.alpha
+        assert half.alpha == 0.5 * many.alpha
+    assert many.settings["rounds"] == 100 and each.settings["rounds"] is None
+    again = pickle.loads(pickle.dumps(many))
+    assert again.alpha == many.alpha and again.settings == many.settings
 
 
 def test_paper_dpb_has_the_published_settings(pool):
@@ -221,7 +242,9 @@ def settings_errors():
     return [
         (dict(link="cauchit"), "dpb.Bandit: link = 'cauchit' must be 'logistic' or 'probit'"),
         (dict(discount="exponential"), "discount = 'exponential' must be"),
-        (dict(radius="huge"), "radius = 'huge' must be 'theorem1' or 'constant'"),
+        (dict(radius="huge"), "radius = 'huge' must be 'theorem1', 'design' or 'constant'"),
+        (dict(rounds=10), "rounds = 10 is given but radius = 'theorem1'"),
+        (dict(radius="design", rounds=0), "rounds = 0 must be >= 1"),
         (dict(gamma=1.5), "gamma = 1.5 must be in \\(0, 1\\)"),
         (dict(discount="none", gamma=0.9), "gamma = 0.9 is given but discount = 'none' has no gamma"),
         (dict(discount="sliding_window"), "window is required for discount = 'sliding_window'"),

@@ -94,6 +94,7 @@ class Bandit(Learner):
         exact_answers: Optional[int] = None,
         first_batch_seed: Optional[int] = None,
         normalise_theta: bool = False,
+        rounds: Optional[int] = None,
     ) -> None: ...
     @property
     def alpha(self) -> float: ...
