@@ -143,6 +143,11 @@ constexpr algorithm table[] = {
        dpb::paper_dpb_settings settings = c.s.dpb;
        if (c.s.fid.random_first_batch) settings.first_batch_seed = c.learner_seed;
        settings.normalise_theta = c.s.fid.normalise_theta;
+       dpb::bandit_options options = dpb::paper_dpb_options(settings);
+       if (c.s.pool_constants) {  // the bandit's defaults: D = the pool's largest ‖X‖, c_μ = μ̇(S·D)
+         options.D.reset();
+         options.c_mu.reset();
+       }
        if (c.s.radius == "design") {
          // α★ must hold at each batch's ask at once: a union over the run's batches.
          const std::size_t rounds =
@@ -151,17 +156,16 @@ constexpr algorithm table[] = {
          using radius = dpb::scaled<dpb::design_radius>;
          dpb::preference_bandit<dpb::logistic_link, dpb::geometric_discount, radius, dpb::pair_pool> l(
              c.env.pool, dpb::geometric_discount{settings.gamma},
-             radius{dpb::design_radius{std::max<std::size_t>(batches, 1)}, settings.alpha_scale},
-             dpb::paper_dpb_options(settings));
+             radius{dpb::design_radius{std::max<std::size_t>(batches, 1)}, settings.alpha_scale}, options);
          return run(l, c);
        }
        if (c.s.radius == "constant") {
          dpb::preference_bandit<dpb::logistic_link, dpb::geometric_discount, dpb::constant_radius, dpb::pair_pool> l(
-             c.env.pool, dpb::geometric_discount{settings.gamma}, dpb::constant_radius{c.s.alpha},
-             dpb::paper_dpb_options(settings));
+             c.env.pool, dpb::geometric_discount{settings.gamma}, dpb::constant_radius{c.s.alpha}, options);
          return run(l, c);
        }
-       dpb::paper_dpb l = dpb::make_paper_dpb(c.env.pool, settings);
+       dpb::paper_dpb l(c.env.pool, dpb::geometric_discount{settings.gamma},
+                        dpb::scaled<dpb::theorem1_radius>{dpb::theorem1_radius{}, settings.alpha_scale}, options);
        return run(l, c);
      }},
 #ifdef DPB_REPRODUCE_BASELINES

@@ -212,6 +212,9 @@ int main(int argc, char** argv) {
   app.add_option("--alpha-scale", s.dpb.alpha_scale,
                  "DPB width = alpha-scale · the radius (default 0.5 with theorem1, as published; 1 with design)");
   app.add_option("--alpha", s.alpha, "The width α of --radius constant (finite, >= 0)");
+  app.add_flag("--pool-constants", s.pool_constants,
+               "DPB's D = the pool's largest ‖X‖ and c_μ = μ̇(S·D), so that Assumption 1 and Definition 1 hold "
+               "(instead of the published D = 1.4, c_μ = 0.2)");
   app.add_option("--samples", s.samples, "Baselines: posterior samples M per batch")->capture_default_str();
   app.add_option("--burn-in", s.burn_in, "Baselines: Metropolis burn-in steps")->capture_default_str();
   app.add_option("--thin", s.thin, "Baselines: Metropolis thinning")->capture_default_str();
@@ -318,6 +321,8 @@ int main(int argc, char** argv) {
     if (s.radius == "constant" && !(s.alpha >= 0.0 && std::isfinite(s.alpha)))
       throw dpb::invalid_argument("reproduce: --alpha = " + std::to_string(s.alpha) + " must be finite and >= 0");
     if (s.radius == "design" && !app.count("--alpha-scale")) s.dpb.alpha_scale = 1.0;  // a valid radius at full width
+    if (s.pool_constants && (app.count("--D") || app.count("--c-mu")))
+      throw dpb::invalid_argument("reproduce: --pool-constants takes D and c_mu from the pool; drop --D and --c-mu");
     if (!shard.empty()) {
       const auto slash = shard.find('/');
       if (slash == std::string::npos) throw dpb::invalid_argument("reproduce: --shard " + shard + " must be i/n");
@@ -336,7 +341,7 @@ int main(int argc, char** argv) {
     plan the_plan;
     if (!sweep_file.empty()) {
       for (const char* flag : {"--figure", "--env", "--algorithms", "--seeds", "--rounds", "--batch", "--gamma",
-                               "--lambda", "--delta", "--S", "--D", "--c-mu", "--alpha-scale", "--radius", "--alpha", "--samples",
+                               "--lambda", "--delta", "--S", "--D", "--c-mu", "--alpha-scale", "--radius", "--alpha", "--pool-constants", "--samples",
                                "--burn-in", "--thin", "--pool-seed", "--quick", "--profile", "--first-batch",
                                "--normalise-theta", "--regret", "--abrupt", "--max-regret", "--tosser-model",
                                "--avoiding-model", "--avoiding-scene"})
@@ -365,7 +370,8 @@ int main(int argc, char** argv) {
       // The default results directory names what differs from the paper's setting: the profile, the
       // arm, the scene (e.g. results/official, results/arm, results/quick-arm-wine_glass).
       std::string profile_dir = reproduce::profile_name(s.fid) == "paper" ? "" : reproduce::profile_name(s.fid);
-      for (const std::string part : {s.radius == "theorem1" ? "" : s.radius.c_str(), s.avoiding_model == "arm" ? "arm" : "",
+      for (const std::string part : {s.radius == "theorem1" ? "" : s.radius.c_str(), s.pool_constants ? "pool" : "",
+                                     s.avoiding_model == "arm" ? "arm" : "",
                                      s.avoiding_scene == "standard" ? "" : s.avoiding_scene.c_str()})
         if (!part.empty()) profile_dir += (profile_dir.empty() ? "" : "-") + part;
       if (!out_given && !profile_dir.empty()) s.out = "results/" + profile_dir;

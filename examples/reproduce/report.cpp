@@ -14,6 +14,14 @@
 namespace reproduce {
 
 namespace {
+/// DPB's D and c_μ as the report's settings table names them.
+std::string constants_text(const settings& s) {
+  if (s.pool_constants) return ", D = the pool's largest ‖X‖, c_μ = μ̇(S·D) (--pool-constants)";
+  std::ostringstream c;
+  c << ", D = " << s.dpb.D << ", c_μ = " << s.dpb.c_mu;
+  return c.str();
+}
+
 /// DPB's width as the report's settings table names it.
 std::string width_text(const settings& s) {
   std::ostringstream w;
@@ -129,7 +137,7 @@ void write_report(const std::filesystem::path& file, const settings& s, const st
      << "| scenario schedules | " << (s.schedule_scale == 1.0 ? std::string("the paper's") : "scaled by " + num(s.schedule_scale, 2))
      << " |\n"
      << "| DPB | γ = " << s.dpb.gamma << ", λ = " << s.dpb.lambda << ", δ = " << s.dpb.delta << ", S = " << s.dpb.S
-     << ", D = " << s.dpb.D << ", c_μ = " << s.dpb.c_mu << ", width "
+     << constants_text(s) << ", width "
      << width_text(s) << " |\n"
      << "| baselines | M = " << s.samples << " posterior samples, burn-in " << s.burn_in << ", thinning " << s.thin
      << " |\n"

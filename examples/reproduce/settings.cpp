@@ -29,14 +29,17 @@ std::string fingerprint(const settings& s, const std::string& algorithm, const s
   f.precision(17);  // the style of every fingerprint so far (dpb::detail::message's)
   f << "reproduce/1 code=" << source_hash() << " rounds=" << s.rounds << " batch=" << s.batch
     << " schedule=" << s.schedule_scale << " set=" << set_name;
-  if (algorithm == "DPB")
-    f << " gamma=" << s.dpb.gamma << " lambda=" << s.dpb.lambda << " delta=" << s.dpb.delta << " S=" << s.dpb.S
-      << " D=" << s.dpb.D << " c_mu=" << s.dpb.c_mu << " radius=" << s.radius
+  if (algorithm == "DPB") {
+    f << " gamma=" << s.dpb.gamma << " lambda=" << s.dpb.lambda << " delta=" << s.dpb.delta << " S=" << s.dpb.S;
+    if (s.pool_constants) f << " D=pool c_mu=pool";
+    else f << " D=" << s.dpb.D << " c_mu=" << s.dpb.c_mu;
+    f << " radius=" << s.radius
       << (s.radius == "constant" ? " alpha=" : " alpha_scale=") << (s.radius == "constant" ? s.alpha : s.dpb.alpha_scale)
       << (s.fid.random_first_batch ? " first_batch=random" : "") << (s.fid.normalise_theta ? " normalise_theta" : "");
-  else
+  } else {
     f << " samples=" << s.samples << " burn_in=" << s.burn_in << " thin=" << s.thin
       << (algorithm == "MaxRegret" && s.fid.published_max_regret ? " objective=published_ratio" : "");
+  }
   return f.str();
 }
 

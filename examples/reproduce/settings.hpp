@@ -47,6 +47,9 @@ struct settings {
   // or "constant" (α_t = alpha in every round)
   std::string radius = "theorem1";
   double alpha = 0.0;
+  // --pool-constants: DPB's D is the pool's largest ‖X‖ and c_μ = μ̇(S·D) (Assumption 1 and
+  // Definition 1 hold), instead of the published D = 1.4 and c_μ = 0.2
+  bool pool_constants = false;
   fidelity fid;                 // paper text or published code, point by point
   // baselines (issue 4: the published code's values)
   Eigen::Index samples = 100;

@@ -157,6 +157,8 @@ const std::array rules{
     rule{"S", "a number > 0", reach::dpb, true, [](draft& d, const json& v) { return positive(v, d.s.dpb.S); }},
     rule{"D", "a number > 0", reach::dpb, true, [](draft& d, const json& v) { return positive(v, d.s.dpb.D); }},
     rule{"c_mu", "a number > 0", reach::dpb, true, [](draft& d, const json& v) { return positive(v, d.s.dpb.c_mu); }},
+    rule{"constants", "published or pool (D = the pool's largest ‖X‖, c_mu = mu'(S D))", reach::dpb, false,
+         [](draft& d, const json& v) { return choice(v, "published", "pool", d.s.pool_constants); }},
     rule{"first_batch", "eq4 or random", reach::dpb, false,
          [](draft& d, const json& v) { return choice(v, "eq4", "random", d.s.fid.random_first_batch); }},
     rule{"normalise_theta", "true or false", reach::dpb, false,

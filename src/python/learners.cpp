@@ -91,7 +91,7 @@ py::tuple spec_tuple(const bandit_spec& s) {
 bandit_spec spec_from(const py::tuple& t) {
   // 15 settings: pickled before `rounds` existed.
   if (t.size() != 15 && t.size() != 16)
-    throw dpb::format_error("dpb.Bandit: a pickled state with " + std::to_string(t.size()) + " settings, not 16");
+    throw dpb::format_error("dpb.Bandit: a pickled state with " + std::to_string(t.size()) + " settings, not 15 or 16");
   bandit_spec s;
   s.link = t[0].cast<std::string>();
   s.discount = t[1].cast<std::string>();

@@ -69,6 +69,16 @@ reference_statistics reference(const std::vector<Eigen::VectorXd>& answers, cons
   return out;
 }
 
+/// A discount scheme without decay(): weight 1 for the 5 newest answers, 0.5 up to age 50, then 0.
+struct two_level {
+  double weight(std::size_t age) const noexcept { return age < 5 ? 1.0 : age < 50 ? 0.5 : 0.0; }
+  std::size_t effective_memory() const noexcept { return 5; }
+  double weight_sum(std::size_t t) const noexcept { return double(std::min<std::size_t>(t, 5)) + 0.5 * double(std::min<std::size_t>(t, 50) - std::min<std::size_t>(t, 5)); }
+  double tail_weight() const noexcept { return 0.5 * 45.0; }
+  std::size_t horizon() const noexcept { return 50; }
+};
+static_assert(dpb::discount_scheme<two_level> && !dpb::geometric_discount_scheme<two_level>);
+
 /// What one coverage run measured at the rounds t ∈ 𝒯(γ) after each batch.
 struct coverage_run {
   bool violated_union = false;  ///< some t with error > α★_t built for all rounds t ≤ T at once (δ/T)
@@ -271,21 +281,26 @@ TEST_CASE("Design radius, step 4: the drift bias is below sqrt(rho_t R_t) and be
   CHECK(above_design == 0);
   CHECK(above_lemma == 0);
 
-  // Attainment: X_s = D e₁, θ* = −S e₁ up to t − N and +S e₁ after; then B_t, V_t and V^old_t
-  // share the direction e₁ and ‖B_t‖_{V⁻¹} = √(ρ_t R_t) exactly, at any S, D, λ.
+  // Attainment: X_s = D (d = 1), θ* = −S up to t − N and +S after. Then B_t, V_t and V^old_t are
+  // scalars and ‖B_t‖_{V⁻¹} = √(ρ_t R_t) exactly, at any S, D, λ: the bias from the link, V_t and
+  // the statistics from a bandit told these answers.
   for (const double S : {0.3, 1.0}) {
-    const double gamma = 0.95, D = 1.4, lambda = 1.0;
+    const double gamma = 0.95, D = 1.4;
     const std::size_t n = dpb::geometric_discount(gamma).effective_memory(), t = 3 * n;
-    double v = lambda, old = 0.0, bias = 0.0, range = 0.0;
-    const double r = dpb::logistic_link::mean(S * D) - dpb::logistic_link::mean(-S * D);
-    for (std::size_t age = 0; age < t; ++age) {
-      const double w = std::pow(gamma, double(age));
-      v += w * D * D;
-      if (age >= n) old += w * D * D, bias += w * r * D, range += w * r * r;
+    dpb::preference_bandit<dpb::logistic_link, dpb::geometric_discount, dpb::design_radius, dpb::fixed_pool> bandit(
+        dpb::fixed_pool(Eigen::MatrixXd::Constant(1, 1, D)), dpb::geometric_discount(gamma), dpb::design_radius{},
+        {.S = S});
+    double bias = 0.0;
+    for (std::size_t s = 1; s <= t; ++s) {
+      const double theta_s = s + n <= t ? -S : S;  // the rounds of age ≥ N had −S
+      bandit.tell(bandit.ask(1).front(), s % 2 == 0 ? 1 : 0);
+      const double w = std::pow(gamma, double(t - s));
+      bias += w * (dpb::logistic_link::mean(D * S) - dpb::logistic_link::mean(D * theta_s)) * D;
     }
-    const double ratio = (bias / std::sqrt(v)) / std::sqrt(old / v * range);
-    CAPTURE(S, ratio);
-    CHECK(std::abs(ratio - 1.0) <= 1e-12);
+    const dpb::design_statistics st = bandit.design_statistics();
+    const double ratio = (std::abs(bias) / std::sqrt(bandit.design()(0, 0))) / std::sqrt(st.old_share * st.old_range);
+    CAPTURE(S, ratio, st.old_share, st.old_range);
+    CHECK(std::abs(ratio - 1.0) <= 1e-10);
   }
   WARN(report.str());
 }
@@ -383,13 +398,19 @@ TEST_CASE("Design radius: the bandit hands it the statistics of every answer, su
     compare(bandit, g, 1500, true);
     CHECK(std::size_t(bandit.history().size()) < 1500);  // the oldest answers left at the horizon
   }
-  SECTION("sliding window: W = V, nothing older than N") {
+  SECTION("sliding window: the squared-weight design is V, nothing older than N") {
     const dpb::sliding_window w(50);
     dpb::preference_bandit<dpb::logistic_link, dpb::sliding_window, dpb::design_radius, dpb::fixed_pool> bandit(
         dpb::fixed_pool(pool), w, dpb::design_radius{});
     compare(bandit, w, 300, false);
   }
-  SECTION("no discount: W = V") {
+  SECTION("a discount without decay(): two weights, re-summed") {
+    const two_level discount;
+    dpb::preference_bandit<dpb::logistic_link, two_level, dpb::design_radius, dpb::fixed_pool> bandit(
+        dpb::fixed_pool(pool), discount, dpb::design_radius{});
+    compare(bandit, discount, 200, true);
+  }
+  SECTION("no discount: the squared-weight design is V") {
     dpb::preference_bandit<dpb::logistic_link, dpb::no_discount, dpb::design_radius, dpb::fixed_pool> bandit(
         dpb::fixed_pool(pool), dpb::no_discount{}, dpb::design_radius{});
     compare(bandit, dpb::no_discount{}, 200, false);

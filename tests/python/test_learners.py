@@ -125,6 +125,13 @@ def test_design_radius_reads_the_design_and_is_narrower(pool):
     assert many.settings["rounds"] == 100 and each.settings["rounds"] is None
     again = pickle.loads(pickle.dumps(many))
     assert again.alpha == many.alpha and again.settings == many.settings
+    # A state pickled before `rounds` existed has 15 settings: it still loads.
+    pool_, spec, state = theorem1.__getstate__()
+    old = dpb.Bandit.__new__(dpb.Bandit)
+    old.__setstate__((pool_, spec[:15], state))
+    assert old.alpha == theorem1.alpha and old.settings == theorem1.settings
+    with pytest.raises(dpb.FormatError, match="settings, not 15 or 16"):
+        dpb.Bandit.__new__(dpb.Bandit).__setstate__((pool_, spec[:14], state))
 
 
 def test_paper_dpb_has_the_published_settings(pool):

@@ -28,6 +28,7 @@ refused("--alpha = 0\\.300000 needs --radius constant \\(radius is design\\)" --
 refused("--alpha-scale scales --radius theorem1 or design, not constant" --radius constant --alpha 0.3 --alpha-scale 0.5)
 refused("--alpha = -1\\.000000 must be finite and >= 0" --radius constant --alpha -1)
 refused("--radius: .*bogus.* not in \\{theorem1,design,constant\\}" --radius bogus)
+refused("--pool-constants takes D and c_mu from the pool; drop --D and --c-mu" --radius design --pool-constants --D 2)
 
 # run(<name> <REPORT.md text> <fingerprint text> <arguments...>): runs in ${WORK} with the default
 # results directory, which must be results/<name>.
@@ -56,6 +57,8 @@ endfunction()
 run(quick "width 0.5·α_t (Theorem 1)" "radius=theorem1 alpha_scale=0.5")
 run(quick-design "width 1·α★_t (dpb::design_radius" "radius=design alpha_scale=1" --radius design)
 run(quick-constant "width α = 0.3 in every round (constant)" "radius=constant alpha=0.29999999999999999" --radius constant --alpha 0.3)
+run(quick-design-pool "D = the pool's largest ‖X‖, c_μ = μ̇(S·D) (--pool-constants)" "D=pool c_mu=pool radius=design"
+    --radius design --pool-constants)
 execute_process(COMMAND "${REPRODUCE}" ${args} --radius design --alpha-scale 0.5 --out "${WORK}/design-half"
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
@@ -68,7 +71,8 @@ if(at EQUAL -1)
 endif()
 # Different widths choose different queries: the DPB summaries differ pairwise.
 set(summaries "${WORK}/results/quick/figure3/driver/summary.csv" "${WORK}/results/quick-design/figure3/driver/summary.csv"
-              "${WORK}/results/quick-constant/figure3/driver/summary.csv" "${WORK}/design-half/figure3/driver/summary.csv")
+              "${WORK}/results/quick-constant/figure3/driver/summary.csv" "${WORK}/design-half/figure3/driver/summary.csv"
+              "${WORK}/results/quick-design-pool/figure3/driver/summary.csv")
 set(hashes "")
 foreach(f ${summaries})
   file(SHA256 "${f}" h)

@@ -90,7 +90,7 @@ concept confidence_radius = requires(const R& r, const radius_inputs& in) {
 /// `radius_inputs` (proofs/design_radius.md). With weights w(a) of the discount over the answers
 /// kept, N = effective_memory() and V_t the design matrix of eq. (4):
 struct design_statistics {
-  /// ln det(W_t / λ), W_t = Σ_a w(a)² X Xᵀ + λI (the squared-weight design of the noise bound).
+  /// ln det(Ṽ_t / λ), Ṽ_t = Σ_a w(a)² X Xᵀ + λI (the squared-weight design of the noise bound).
   double log_det_squared = 0.0;
   /// λ_min(V_t) (≥ λ).
   double min_eigenvalue = 1.0;

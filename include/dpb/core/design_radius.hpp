@@ -11,15 +11,16 @@
 
 namespace dpb {
 
-/// α★_t = (1/c_μ) [ ½ √(2 ln(n/δ) + ln det(W_t/λ)) + λS / √λ_min(V_t) + √(ρ_t · R_t) ]
-/// with the `design_statistics` W_t (squared-weight design), λ_min(V_t), ρ_t (`old_share`) and
+/// α★_t = (1/c_μ) [ ½ √(2 ln(n/δ) + ln det(Ṽ_t/λ)) + λS / √λ_min(V_t) + √(ρ_t · R_t) ]
+/// with the `design_statistics` Ṽ_t (squared-weight design), λ_min(V_t), ρ_t (`old_share`) and
 /// R_t (`old_range`). proofs/design_radius.md proves ‖θ̂_t − θ*_t‖_{V_t} ≤ α★_t with probability
 /// ≥ 1 − δ at each round t whose last N(γ) rounds saw no change of θ* (Definition 2), and at every
 /// such round t ≤ n at once when built with `rounds` = n (a union bound: δ/n per round). The
 /// score of eq. (4) is unchanged: the norm is still ‖X‖_{V_t⁻¹}. At the published settings it
-/// is 0.28–0.31 of Theorem 1's α_t at a fixed round (docs/theory.md).
+/// is 0.28–0.37 of Theorem 1's α_t (median 0.29) at a fixed round (docs/theory.md).
+/// Like Theorem 1 it covers only rounds whose last N(γ) rounds saw no change of θ*.
 /// Models `design_aware_radius`; `alpha(in)` alone is the same bound with every statistic at its
-/// worst case (ln det(W_t/λ) ≤ d ln(1 + D² W_t/(dλ)), λ_min ≥ λ, ρ_t ≤ min(1, D² Σ_{a≥N} w(a)/λ),
+/// worst case (ln det(Ṽ_t/λ) ≤ d ln(1 + D² W_t/(dλ)) with W_t = Σ_{a<t} w(a), λ_min ≥ λ, ρ_t ≤ min(1, D² Σ_{a≥N} w(a)/λ),
 /// R_t ≤ Σ_{a≥N} w(a)).
 ///
 ///     using valid = dpb::preference_bandit<dpb::logistic_link, dpb::geometric_discount, dpb::design_radius>;
@@ -28,9 +29,10 @@ namespace dpb {
 ///     std::vector<dpb::query> batch = bandit.ask(10);              // eq. (4) with α★_t at full width
 class design_radius {
  public:
-  /// `rounds` ≥ 1: the number of rounds the bound must hold at simultaneously (1: each round
-  /// on its own, as Theorem 1).
-  explicit design_radius(std::size_t rounds = 1) : rounds_(rounds) {
+  /// The bound at each round on its own, as Theorem 1.
+  design_radius() = default;
+  /// `rounds` ≥ 1: the number of rounds the bound must hold at simultaneously.
+  explicit design_radius(std::size_t rounds) : rounds_(rounds) {
     if (rounds < 1) detail::fail("dpb::design_radius", "rounds = ", rounds, " must be >= 1");
   }
 
@@ -56,7 +58,7 @@ class design_radius {
   std::size_t rounds() const noexcept { return rounds_; }
 
  private:
-  std::size_t rounds_;
+  std::size_t rounds_ = 1;
 };
 
 }  // namespace dpb

@@ -124,8 +124,7 @@ class preference_bandit {
   /// What a `design_aware_radius` reads of the design at round t, computed from the answers
   /// kept (O(n d² + d³) for n answers).
   dpb::design_statistics design_statistics() const {
-    return detail::measure_design(history_, discount_, design_.matrix(), design_.cholesky(), options_.lambda, link_,
-                                  options_.S);
+    return detail::measure_design(history_, discount_, design_.matrix(), options_.lambda, link_, options_.S);
   }
   /// The inputs the radius sees at round t.
   radius_inputs radius_in() const {
