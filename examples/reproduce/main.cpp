@@ -36,10 +36,10 @@
 
 #include <CLI/CLI.hpp>
 
-#include <cmath>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <exception>
 #include <iomanip>
