@@ -185,6 +185,21 @@ design_bandit_of<Link> design_bandit(const Eigen::MatrixXd& pool, const config& 
                                 dpb::scaled<dpb::design_radius>(dpb::design_radius(c.T), factor), o);
 }
 
+/// `runs` runs of the drift harness with the bandit on `factor` · design_radius{T}, run i seeded
+/// with run_seed(Catch::rngSeed() + seed, i), pooled.
+template <class Link>
+coverage_summary coverage_runs(const config& c, std::size_t runs, std::uint64_t seed, double factor = 1.0) {
+  coverage_summary sum;
+  for (std::size_t i = 0; i < runs; ++i) {
+    std::mt19937_64 rng(run_seed(Catch::rngSeed() + seed, i));
+    const Eigen::MatrixXd pool = random_pool(c.d, c.k, c.D, rng);
+    const drift_schedule drift = make_drift(c.d, c.T, c.changes, c.S, rng);
+    auto bandit = design_bandit<Link>(pool, c, factor);
+    sum.add(run(bandit, Link{}, c, drift, bandit.effective_memory(), factor, rng));
+  }
+  return sum;
+}
+
 void check_coverage(const coverage_summary& s, double delta) {
   CHECK(s.above_worst_case == 0);
   CHECK(s.alpha_mismatch == 0);
@@ -226,24 +241,17 @@ TEST_CASE("Design radius, step 4: the drift bias is below sqrt(rho_t R_t) and be
   // rounds, constant over the last N rounds as t ∈ 𝒯(γ) requires), with the bias
   // B_t = Σ_a γ^a (μ(X_aᵀθ*_t) − μ(X_aᵀθ*_{t−a})) X_a, every trial must satisfy both.
   std::mt19937_64 rng(run_seed(Catch::rngSeed() + 507, 0));
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::size_t trials = 0, above_design = 0, above_lemma = 0;
   double max_ratio = 0.0, max_gain = 0.0, min_gain = 1e300;
   for (const double gamma : {0.5, 0.8, 0.9, 0.95})
     for (const double lambda : {0.1, 1.0, 10.0})
       for (int rep = 0; rep < 40; ++rep) {
-        const Eigen::Index d = 1 + rep % 4;
-        const double S = 0.5 + 2.0 * unit(rng), D = 0.5 + 2.0 * unit(rng);
-        const std::size_t n = dpb::geometric_discount(gamma).effective_memory();
-        const std::size_t t = n + 1 + std::size_t(unit(rng) * 4.0 * double(n));
-        Eigen::MatrixXd x(d, Eigen::Index(t));
-        for (Eigen::Index s = 0; s < x.cols(); ++s) x.col(s) = D * unit(rng) * random_direction(d, rng);
-        std::vector<Eigen::VectorXd> theta(t);
-        Eigen::VectorXd current = S * std::sqrt(unit(rng)) * random_direction(d, rng);
-        for (std::size_t s = 0; s < t; ++s) {
-          if (s + n < t && unit(rng) < 0.1) current = S * std::sqrt(unit(rng)) * random_direction(d, rng);
-          theta[s] = current;
-        }
+        const random_drift r = random_drift::draw(gamma, 1 + rep % 4, rng);
+        const Eigen::Index d = r.x.rows();
+        const double S = r.S, D = r.D;
+        const std::size_t n = r.n, t = r.t;
+        const Eigen::MatrixXd& x = r.x;
+        const std::vector<Eigen::VectorXd>& theta = r.theta;
         Eigen::MatrixXd v = lambda * Eigen::MatrixXd::Identity(d, d), old = Eigen::MatrixXd::Zero(d, d);
         Eigen::VectorXd bias = Eigen::VectorXd::Zero(d);
         double range = 0.0, tail = 0.0;
@@ -420,14 +428,7 @@ TEST_CASE("Design radius: the bandit hands it the statistics of every answer, su
 TEST_CASE("Design radius: the bound holds for all t in T(gamma) in at least 1 - delta of the runs (logistic)",
           "[property][design_radius][coverage]") {
   const config c;
-  coverage_summary sum;
-  for (std::size_t i = 0; i < 200; ++i) {
-    std::mt19937_64 rng(run_seed(Catch::rngSeed() + 502, i));
-    const Eigen::MatrixXd pool = random_pool(c.d, c.k, c.D, rng);
-    const drift_schedule drift = make_drift(c.d, c.T, c.changes, c.S, rng);
-    auto bandit = design_bandit<dpb::logistic_link>(pool, c);
-    sum.add(run(bandit, dpb::logistic_link{}, c, drift, bandit.effective_memory(), 1.0, rng));
-  }
+  const coverage_summary sum = coverage_runs<dpb::logistic_link>(c, 200, 502);
   const std::string report = sum.report("logistic, d = 4, gamma = 0.95, T = 600, 3 changes", {1, 10, 60, 150, 300, 600});
   INFO(report);
   check_coverage(sum, c.delta);
@@ -448,14 +449,7 @@ TEST_CASE("Design radius: the bound holds for all t in T(gamma) in at least 1 - 
 
 TEST_CASE("Design radius: the bound also holds with the probit link", "[property][design_radius][coverage]") {
   const config c;
-  coverage_summary sum;
-  for (std::size_t i = 0; i < 60; ++i) {
-    std::mt19937_64 rng(run_seed(Catch::rngSeed() + 503, i));
-    const Eigen::MatrixXd pool = random_pool(c.d, c.k, c.D, rng);
-    const drift_schedule drift = make_drift(c.d, c.T, c.changes, c.S, rng);
-    auto bandit = design_bandit<dpb::probit_link>(pool, c);
-    sum.add(run(bandit, dpb::probit_link{}, c, drift, bandit.effective_memory(), 1.0, rng));
-  }
+  const coverage_summary sum = coverage_runs<dpb::probit_link>(c, 60, 503);
   const std::string report = sum.report("probit, d = 4, gamma = 0.95, T = 600, 3 changes", {1, 60, 600});
   INFO(report);
   check_coverage(sum, c.delta);
@@ -473,14 +467,7 @@ TEST_CASE("Design radius: the bound holds at the published gamma and D, in batch
   c.T = 1200;
   c.changes = 1;
   c.batch = 10;
-  coverage_summary sum;
-  for (std::size_t i = 0; i < 100; ++i) {
-    std::mt19937_64 rng(run_seed(Catch::rngSeed() + 504, i));
-    const Eigen::MatrixXd pool = random_pool(c.d, c.k, c.D, rng);
-    const drift_schedule drift = make_drift(c.d, c.T, c.changes, c.S, rng);
-    auto bandit = design_bandit<dpb::logistic_link>(pool, c);
-    sum.add(run(bandit, dpb::logistic_link{}, c, drift, bandit.effective_memory(), 1.0, rng));
-  }
+  const coverage_summary sum = coverage_runs<dpb::logistic_link>(c, 100, 504);
   const std::string report =
       sum.report("logistic, gamma = 0.99, D = 1.4, b = 10, T = 1200, 1 change", {10, 100, 300, 600, 1070, 1200});
   INFO(report);
@@ -545,14 +532,7 @@ TEST_CASE("Design radius: the width at the published settings is below half of T
 TEST_CASE("Design radius harness can fail: the radius shrunk to 0.1 alpha* is violated in more than delta of the runs",
           "[property][design_radius][can_fail]") {
   const config c;
-  coverage_summary sum;
-  for (std::size_t i = 0; i < 30; ++i) {
-    std::mt19937_64 rng(run_seed(Catch::rngSeed() + 506, i));
-    const Eigen::MatrixXd pool = random_pool(c.d, c.k, c.D, rng);
-    const drift_schedule drift = make_drift(c.d, c.T, c.changes, c.S, rng);
-    auto bandit = design_bandit<dpb::logistic_link>(pool, c, 0.1);
-    sum.add(run(bandit, dpb::logistic_link{}, c, drift, bandit.effective_memory(), 0.1, rng));
-  }
+  const coverage_summary sum = coverage_runs<dpb::logistic_link>(c, 30, 506, 0.1);
   const std::string report = sum.report("0.1 alpha*", {600});
   INFO(report);
   CHECK(sum.alpha_mismatch == 0);

@@ -97,6 +97,34 @@ inline drift_schedule make_drift(Eigen::Index d, std::size_t T, std::size_t chan
   return out;
 }
 
+/// A random drift for the drift-bias lemmas: S, D uniform in [0.5, 2.5], t uniform in
+/// (N, 5N] rounds, X_s uniform directions with norms uniform in [0, D], θ*_s anywhere in the ball,
+/// changing with probability 0.1 per round but constant over the last N rounds (t ∈ 𝒯(γ)).
+struct random_drift {
+  double S, D;
+  std::size_t n, t;                  ///< N(γ) and the number of rounds
+  Eigen::MatrixXd x;                 ///< d × t, oldest first
+  std::vector<Eigen::VectorXd> theta;  ///< θ*_s, s = 0 … t − 1
+
+  static random_drift draw(double gamma, Eigen::Index d, std::mt19937_64& rng) {
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    random_drift r;
+    r.S = 0.5 + 2.0 * unit(rng);
+    r.D = 0.5 + 2.0 * unit(rng);
+    r.n = dpb::geometric_discount(gamma).effective_memory();
+    r.t = r.n + 1 + std::size_t(unit(rng) * 4.0 * double(r.n));
+    r.x.resize(d, Eigen::Index(r.t));
+    for (Eigen::Index s = 0; s < r.x.cols(); ++s) r.x.col(s) = r.D * unit(rng) * random_direction(d, rng);
+    r.theta.resize(r.t);
+    Eigen::VectorXd current = r.S * std::sqrt(unit(rng)) * random_direction(d, rng);
+    for (std::size_t s = 0; s < r.t; ++s) {
+      if (s + r.n < r.t && unit(rng) < 0.1) current = r.S * std::sqrt(unit(rng)) * random_direction(d, rng);
+      r.theta[s] = current;  // constant over the last N rounds
+    }
+    return r;
+  }
+};
+
 /// A label of the preference model: 1 ("A preferred") with probability μ(xᵀθ), eq. (3).
 template <class Link>
 int draw_label(const Link& link, const Eigen::VectorXd& x, const Eigen::VectorXd& theta, std::mt19937_64& rng) {

@@ -195,22 +195,14 @@ TEST_CASE("Lemma A1: the drift bias is below 2 k_mu S D^2 gamma^N / (sqrt(lambda
   std::size_t trials = 0, violations_tight = 0, violations_paper = 0;
   double max_tight = 0.0;
   std::mt19937_64 rng(run_seed(Catch::rngSeed() + 321, 0));
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (double gamma : gammas)
     for (double lambda : lambdas)
       for (int rep = 0; rep < 40; ++rep) {
-        const Eigen::Index d = 1 + rep % 4;
-        const double S = 0.5 + 2.0 * unit(rng), D = 0.5 + 2.0 * unit(rng);
-        const std::size_t n = dpb::geometric_discount(gamma).effective_memory();
-        const std::size_t t = n + 1 + std::size_t(unit(rng) * 4.0 * double(n));
-        Eigen::MatrixXd x(d, Eigen::Index(t));
-        for (Eigen::Index s = 0; s < Eigen::Index(t); ++s) x.col(s) = D * unit(rng) * random_direction(d, rng);
-        std::vector<Eigen::VectorXd> theta(t);
-        Eigen::VectorXd current = S * std::sqrt(unit(rng)) * random_direction(d, rng);
-        for (std::size_t s = 0; s < t; ++s) {
-          if (s + n < t && unit(rng) < 0.1) current = S * std::sqrt(unit(rng)) * random_direction(d, rng);
-          theta[s] = current;  // constant over the last N rounds
-        }
+        const random_drift r = random_drift::draw(gamma, 1 + rep % 4, rng);
+        const double S = r.S, D = r.D;
+        const std::size_t n = r.n;
+        const Eigen::MatrixXd& x = r.x;
+        const std::vector<Eigen::VectorXd>& theta = r.theta;
         const double tail = dpb::geometric_discount(gamma).tail_weight();
         const double bias = drift_bias_norm(dpb::logistic_link{}, x, theta, gamma, lambda, n);
         const double tight = 2.0 * 0.25 * S * D * D * tail / std::sqrt(lambda);
