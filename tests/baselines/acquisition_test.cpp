@@ -1,5 +1,6 @@
 #include <dpb/baselines/acquisition_function.hpp>
 #include <dpb/baselines/detail/information_kernel.hpp>
+#include <dpb/baselines/detail/volume_kernel.hpp>
 #include <dpb/baselines/max_regret.hpp>
 #include <dpb/baselines/mutual_information.hpp>
 #include <dpb/baselines/random_acquisition.hpp>
@@ -281,6 +282,57 @@ TEST_CASE("information kernel: the AVX2 twin's scores are bit-identical to the p
 #else
   SUCCEED("this build has no run-time AVX2 dispatch (it has AVX2 or is not x86-64 GCC/Clang)");
 #endif
+}
+
+TEST_CASE("volume kernel: the AVX2 twin's scores are bit-identical to the portable kernel's",
+          "[baselines][acquisition][dispatch]") {
+#ifdef DPB_VOLUME_AVX2_DISPATCH
+  if (!dpb::detail::information_uses_avx2()) {
+    WARN("this processor has no AVX2: only the portable kernel runs here");
+    return;
+  }
+  std::mt19937_64 rng{Catch::rngSeed()};
+  std::normal_distribution<double> normal;
+  for (const auto& [d, k, m] : {std::tuple{4, 203, 100}, std::tuple{1, 9, 1}, std::tuple{7, 64, 1300}}) {
+    Eigen::MatrixXd x(d, k), w(d, m);
+    for (auto& v : x.reshaped()) v = 3.0 * normal(rng);
+    for (auto& v : w.reshaped()) v = normal(rng);
+    x.col(0).setConstant(400.0);  // margins beyond the exp cutoff
+    x.col(1).setZero();
+    Eigen::VectorXd portable(k), avx2(k);
+    dpb::detail::volume_scores_portable(d, m, w.data(), x.data(), k, portable.data());
+    dpb::detail::volume_scores_avx2(d, m, w.data(), x.data(), k, avx2.data());
+    CAPTURE(d, k, m);
+    CHECK(std::memcmp(portable.data(), avx2.data(), sizeof(double) * std::size_t(k)) == 0);
+    CHECK((portable.array() == avx2.array()).all());
+  }
+#else
+  SUCCEED("this build has no run-time AVX2 dispatch (it has AVX2 or is not x86-64 GCC/Clang)");
+#endif
+}
+
+TEST_CASE("volume removal: ragged tiles, margins beyond the exp cutoff and a NaN sample", "[baselines][acquisition]") {
+  std::mt19937_64 rng{Catch::rngSeed()};
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd x(5, 21), w(5, 9);  // two full tiles of 8 and a ragged one of 5
+  for (auto& v : x.reshaped()) v = 2.0 * normal(rng);
+  for (auto& v : w.reshaped()) v = normal(rng);
+  x.col(3) *= 1e4;  // |z| far beyond 708: e^{-|z|} is 0
+  const auto s = dpb::volume_removal{}.score(dpb::fixed_pool(x), samples(w), 1, rng);
+  REQUIRE(s.score.size() == x.cols());
+  for (Eigen::Index j = 0; j < x.cols(); ++j) {
+    double up = 0.0, down = 0.0;
+    for (Eigen::Index m = 0; m < w.cols(); ++m) {
+      const double z = x.col(j).dot(w.col(m));
+      up += 1.0 - std::exp(-std::max(z, 0.0));
+      down += 1.0 - std::exp(-std::max(-z, 0.0));
+    }
+    CAPTURE(j);
+    CHECK(s.score(j) == Approx(std::min(up, down)).epsilon(1e-12).margin(1e-13));
+  }
+  w(2, 4) = std::numeric_limits<double>::quiet_NaN();
+  const auto nan = dpb::volume_removal{}.score(dpb::fixed_pool(x), samples(w), 1, rng);
+  CHECK(nan.score.array().isNaN().all());
 }
 
 TEST_CASE("max regret: hand-computed objectives with the reward-range scale", "[baselines][acquisition]") {

@@ -4,7 +4,7 @@
 
 #include <dpb/baselines/acquisition_function.hpp>
 #include <dpb/baselines/detail/blocked_margins.hpp>
-#include <dpb/baselines/detail/exp.hpp>
+#include <dpb/baselines/detail/volume_kernel.hpp>
 #include <dpb/baselines/posterior_samples.hpp>
 #include <dpb/core/concepts.hpp>
 
@@ -17,8 +17,8 @@ namespace dpb {
 /// The volume a query is expected to remove from the posterior, estimated from samples w_m:
 ///   vr(ψ) = min( Σ_m (1 − e^{−max(z_m, 0)}), Σ_m (1 − e^{−max(−z_m, 0)}) ),  z_m = ψᵀw_m,
 /// largest for a query on which the samples disagree evenly and strongly. Scores every pool
-/// candidate (one blocked product Wᵀ X, one exp per margin); vr ≥ 0 (a rounding residue below 0
-/// is reported as 0). Models `acquisition_function` for every pool.
+/// candidate (one exp per margin); vr ≥ 0 (a rounding residue below 0 is reported as 0, a
+/// candidate with a NaN margin scores NaN). Models `acquisition_function` for every pool.
 ///
 ///     dpb::bayesian_learner<dpb::volume_removal, dpb::top_b, dpb::adaptive_metropolis,
 ///                           dpb::clipped_exponential_likelihood>
@@ -33,17 +33,10 @@ struct volume_removal {
     detail::check_posterior("dpb::volume_removal::score", post, x.rows());
     scored_candidates out;
     out.score.resize(x.cols());
-    Eigen::ArrayXXd gain;
-    detail::for_each_margin_block(x, post.w, [&](Eigen::Index j0, const Eigen::MatrixXd& zm) {
-      // With g = 1 − e^{−|z|} ≥ 0 on the side of z's sign, the two sums are (Σg ± Σ g·sign z)/2,
-      // so their minimum is (Σg − |Σ g·sign z|)/2: one exp per margin and no branch.
-      const auto z = zm.array();
-      detail::exp_neg_abs(z, gain);
-      gain = 1.0 - gain;
-      const Eigen::ArrayXd total = gain.colwise().sum().transpose();
-      const Eigen::ArrayXd tilt = (gain * z.sign()).colwise().sum().transpose();
-      out.score.segment(j0, zm.cols()) = (0.5 * (total - tilt.abs())).max(0.0).matrix();
-    });
+    // With g = 1 − e^{−|z|} ≥ 0 on the side of z's sign, the two sums are (Σg ± Σ g·sign z)/2,
+    // so their minimum is (Σg − |Σ g·sign z|)/2: one exp per margin and no branch. The kernel
+    // forms the margins and both sums per candidate in registers (detail/volume_kernel.hpp).
+    detail::volume_scores(x.rows(), post.w.cols(), post.w.data(), x.data(), x.cols(), out.score.data());
     return out;
   }
 };
