@@ -4,6 +4,7 @@
 // by 50) per sampler/likelihood pair.
 #include <dpb/baselines.hpp>
 #include <dpb/baselines/detail/information_kernel.hpp>
+#include <dpb/baselines/detail/likelihood_kernel.hpp>
 
 #include <benchmark/benchmark.h>
 
@@ -54,16 +55,15 @@ void select(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * pool.size());
 }
 
-/// The unit-ball log posterior as the learner evaluates it: one product Ψᵀw, one vectorised sum.
+/// The unit-ball log posterior as the learner evaluates unweighted answers: one pass of the
+/// likelihood kernel over the answers laid out in tiles once (detail/likelihood_kernel.hpp).
 template <class Likelihood>
 struct ball_target {
   Eigen::MatrixXd psi;
-  Eigen::ArrayXd z;
+  dpb::detail::answer_tiles tiles;
   double operator()(const Eigen::VectorXd& w) {
     if (w.squaredNorm() > 1.0) return -std::numeric_limits<double>::infinity();
-    z.resize(psi.cols());
-    z.matrix().noalias() = psi.transpose() * w;
-    return Likelihood::sum_log_prob(z);
+    return dpb::detail::sum_log_likelihood<dpb::detail::likelihood_kernel_of<Likelihood>::term>(tiles, w.data());
   }
 };
 
@@ -76,6 +76,7 @@ void posterior_update(benchmark::State& state) {
   target.psi.resize(d, state.range(0));
   for (Eigen::Index i = 0; i < state.range(0); ++i)
     target.psi.col(i) = labels[std::size_t(i)] == 1 ? qs[std::size_t(i)].x : Eigen::VectorXd(-qs[std::size_t(i)].x);
+  target.tiles.assign(target.psi);
   Sampler sampler;
   std::mt19937_64 rng(3);
   for (auto _ : state) benchmark::DoNotOptimize(sampler.sample(target, d, rng));

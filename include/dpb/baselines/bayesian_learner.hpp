@@ -5,6 +5,7 @@
 
 #include <dpb/baselines/acquisition_function.hpp>
 #include <dpb/baselines/batch_rule.hpp>
+#include <dpb/baselines/detail/likelihood_kernel.hpp>
 #include <dpb/baselines/detail/random.hpp>
 #include <dpb/baselines/logistic_likelihood.hpp>
 #include <dpb/baselines/posterior_sampler.hpp>
@@ -140,7 +141,7 @@ class bayesian_learner {
   /// The unnormalised log posterior at w: −∞ outside the unit ball, else Σ_i ω_i log ℓ(y_i ψ_iᵀw).
   double log_posterior(const Eigen::VectorXd& w) const {
     if (w.size() != d_) detail::fail("dpb::bayesian_learner::log_posterior", "w has ", w.size(), " entries but d = ", d_);
-    target f{*this};
+    target f(*this);
     return f(w);
   }
 
@@ -232,20 +233,32 @@ class bayesian_learner {
     return out;
   }
 
-  /// The log posterior as the sampler sees it, with its own scratch margins.
+  /// The log posterior as the sampler sees it. Unweighted answers of a likelihood with a packet
+  /// kernel are laid out in tiles once (detail/likelihood_kernel.hpp) and each evaluation is one
+  /// pass over them; otherwise the margins go to the likelihood's own sums (scratch kept here).
   struct target {
-    const bayesian_learner& learner;
-    Eigen::ArrayXd z{};
+    using kernel = detail::likelihood_kernel_of<Likelihood>;
+
+    explicit target(const bayesian_learner& l) : learner(l) {
+      if constexpr (kernel::available)
+        if (learner.unit_weights_) tiles.assign(learner.answers_.queries());
+    }
 
     double operator()(const Eigen::VectorXd& w) {
       if (w.squaredNorm() > 1.0) return -std::numeric_limits<double>::infinity();
       const auto psi = learner.answers_.queries();
       if (psi.cols() == 0) return 0.0;
+      if constexpr (kernel::available)
+        if (learner.unit_weights_) return detail::sum_log_likelihood<kernel::term>(tiles, w.data());
       z.resize(psi.cols());
       z.matrix().noalias() = psi.transpose() * w;
       return learner.unit_weights_ ? learner.likelihood_.sum_log_prob(z)
                                    : learner.likelihood_.sum_log_prob(z, learner.weights_);
     }
+
+    const bayesian_learner& learner;
+    detail::answer_tiles tiles{};
+    Eigen::ArrayXd z{};
   };
 
   query pool_query(Eigen::Index j, double score) const {
@@ -274,7 +287,7 @@ class bayesian_learner {
 
   void resample() {
     fill_weights();
-    target f{*this};
+    target f(*this);
     Eigen::MatrixXd w = sampler_.sample(f, d_, rng_);
     if (w.rows() != d_ || w.cols() < 1)
       detail::fail(who, "the sampler returned a ", w.rows(), "x", w.cols(), " matrix; needs ", d_, " rows and >= 1 column");
@@ -306,12 +319,17 @@ class bayesian_learner {
                             query_bound_, " that tell accepts");
     fill_weights();
     // The samples lie in the unit ball and their densities and θ̂ are what they give.
-    target f{*this};
+    target f(*this);
     for (Eigen::Index j = 0; j < m; ++j) {
       if (!(posterior_.w.col(j).norm() <= 1.0 + 1e-12))
         detail::fail_format(where, "posterior sample ", j, " lies outside the unit ball");
-      const double density = f(posterior_.w.col(j));
-      if (!(density == posterior_.log_density(j)) && !(std::isnan(density) && std::isnan(posterior_.log_density(j))))
+      // The answers' log density again, up to the rounding of its summation order, so that a
+      // state saved by a build that summed in another order loads: 1e-10 relative, far above
+      // that rounding (~1e-13) and far below what changing an answer or a sample moves it by
+      // unless that answer's margin is itself below ~1e-10.
+      const double density = f(posterior_.w.col(j)), stored = posterior_.log_density(j);
+      if (!(density == stored) && !(std::isnan(density) && std::isnan(stored)) &&
+          !(std::abs(density - stored) <= 1e-10 * (1.0 + std::abs(stored))))
         detail::fail_format(where, "the log density of posterior sample ", j, " is ", posterior_.log_density(j),
                             " but the answers give ", density);
     }
