@@ -4,7 +4,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 
@@ -119,4 +121,57 @@ TEST_CASE("save/load: the bandit refuses a design matrix that is not positive de
   CHECK_THROWS_AS(load_text(b, with_field(state, "aged", "3")), dpb::format_error);
   CHECK_NOTHROW(load_text(b, state));
   CHECK(b.round() == 20);
+}
+
+namespace {
+
+/// The state's `log_density` field with every finite density moved by `relative` of itself (the
+/// field is "M v1 v2 …" in hexadecimal floating point), re-signed. (A sample that its scaling to
+/// unit norm left a rounding outside the ball has density −∞, which stays.)
+std::string moved_densities(const std::string& state, double relative) {
+  const std::string key = "\nlog_density ";
+  const auto begin = state.find(key) + key.size(), end = state.find('\n', begin);
+  std::istringstream in(state.substr(begin, end - begin));
+  std::size_t m = 0;
+  in >> m;
+  std::string value = std::to_string(m);
+  for (std::size_t j = 0; j < m; ++j) {
+    std::string token;
+    in >> token;
+    const double v = std::strtod(token.c_str(), nullptr);
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, " %a", v + relative * std::abs(v));
+    value += std::isfinite(v) ? std::string(buffer) : " " + token;
+  }
+  return dpb_test::with_field(state, "log_density", value);
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("save/load: a Bayesian learner's log densities load within the rounding of another summation "
+                   "order, not beyond",
+                   "[io][state][errors]", dpb::greedy_learner, dpb::information_learner) {
+  const TestType learner = run<TestType>(11, 24);
+  const std::string state = saved(learner);
+  const Eigen::ArrayXd& density = learner.posterior().log_density.array();
+  const auto moves = density.isFinite() && density != 0.0;
+  REQUIRE(moves.count() > 0);
+
+  // 1e-13 relative: what summing the same terms in another order can change.
+  TestType near = run<TestType>(5, 3);
+  load_text(near, moved_densities(state, 1e-13));
+  const Eigen::ArrayXd& kept = near.posterior().log_density.array();
+  for (Eigen::Index j = 0; j < density.size(); ++j) {  // kept as stored
+    CAPTURE(j);
+    CHECK((kept(j) != density(j)) == moves(j));
+  }
+  CHECK((near.posterior().w.array() == learner.posterior().w.array()).all());
+  const auto a = near.ask(5), b = TestType(learner).ask(5);
+  for (std::size_t i = 0; i < a.size(); ++i) CHECK(a[i].index == b[i].index);
+
+  // 1e-8 relative: not a rounding difference.
+  TestType far = run<TestType>(5, 3);
+  const std::string before = saved(far);
+  CHECK_THROWS_AS(load_text(far, moved_densities(state, 1e-8)), dpb::format_error);
+  CHECK(saved(far) == before);
 }
