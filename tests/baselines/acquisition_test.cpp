@@ -1,5 +1,6 @@
 #include <dpb/baselines/acquisition_function.hpp>
 #include <dpb/baselines/detail/information_kernel.hpp>
+#include <dpb/baselines/detail/reward_extremes.hpp>
 #include <dpb/baselines/detail/volume_kernel.hpp>
 #include <dpb/baselines/max_regret.hpp>
 #include <dpb/baselines/mutual_information.hpp>
@@ -333,6 +334,81 @@ TEST_CASE("volume removal: ragged tiles, margins beyond the exp cutoff and a NaN
   w(2, 4) = std::numeric_limits<double>::quiet_NaN();
   const auto nan = dpb::volume_removal{}.score(dpb::fixed_pool(x), samples(w), 1, rng);
   CHECK(nan.score.array().isNaN().all());
+}
+
+TEST_CASE("reward extremes: each sample's best (lowest index on ties) and worst reward, exactly", "[baselines][acquisition]") {
+  std::mt19937_64 rng{Catch::rngSeed()};
+  std::normal_distribution<double> normal;
+  for (const auto& [d, n, m] : {std::tuple{4, 203, 100}, std::tuple{1, 5, 3}, std::tuple{7, 64, 9}}) {
+    Eigen::MatrixXd phi(d, n), w(d, m);
+    for (auto& v : phi.reshaped()) v = normal(rng);
+    for (auto& v : w.reshaped()) v = normal(rng);
+    phi.col(n - 1) = phi.col(n / 2) = phi.col(1);  // equal rewards in three tiles' lanes
+    std::vector<dpb::detail::reward_extreme> got;
+    dpb::detail::reward_extremes(d, m, w.data(), phi.data(), n, got);
+    REQUIRE(got.size() == std::size_t(m));
+    for (Eigen::Index s = 0; s < m; ++s) {
+      double top = -std::numeric_limits<double>::infinity(), bottom = std::numeric_limits<double>::infinity();
+      Eigen::Index best = -1;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        double r = 0.0;  // the kernel's order: Σ_i in order of i
+        for (Eigen::Index i = 0; i < d; ++i) r += w(i, s) * phi(i, j);
+        if (r > top) {
+          top = r;
+          best = j;
+        }
+        bottom = std::min(bottom, r);
+      }
+      CAPTURE(d, n, m, s);
+      CHECK(got[std::size_t(s)].top == top);
+      CHECK(got[std::size_t(s)].best == best);
+      CHECK(got[std::size_t(s)].bottom == bottom);
+      CHECK_FALSE(got[std::size_t(s)].nan);
+    }
+    // Sample 0's best trajectory copied in front of it: the lower index wins.
+    Eigen::MatrixXd twice = phi;
+    const Eigen::Index b0 = got[0].best;
+    if (b0 > 0) {
+      twice.col(0) = phi.col(b0);
+      std::vector<dpb::detail::reward_extreme> again;
+      dpb::detail::reward_extremes(d, m, w.data(), twice.data(), n, again);
+      CHECK(again[0].best == 0);
+      CHECK(again[0].top == got[0].top);
+    }
+  }
+  Eigen::MatrixXd phi = Eigen::MatrixXd::Ones(3, 11), w = Eigen::MatrixXd::Ones(3, 2);
+  phi(1, 9) = std::numeric_limits<double>::quiet_NaN();  // in the ragged last tile
+  std::vector<dpb::detail::reward_extreme> got;
+  dpb::detail::reward_extremes(3, 2, w.data(), phi.data(), 11, got);
+  CHECK(got[0].nan);
+}
+
+TEST_CASE("reward extremes: the AVX2 twin finds the same extremes as the portable kernel",
+          "[baselines][acquisition][dispatch]") {
+#ifdef DPB_REWARD_AVX2_DISPATCH
+  if (!dpb::detail::information_uses_avx2()) {
+    WARN("this processor has no AVX2: only the portable kernel runs here");
+    return;
+  }
+  std::mt19937_64 rng{Catch::rngSeed()};
+  std::normal_distribution<double> normal;
+  for (const auto& [d, n, m] : {std::tuple{4, 40000, 100}, std::tuple{1, 9, 1}, std::tuple{7, 61, 13}}) {
+    Eigen::MatrixXd phi(d, n), w(d, m);
+    for (auto& v : phi.reshaped()) v = normal(rng);
+    for (auto& v : w.reshaped()) v = normal(rng);
+    std::vector<dpb::detail::reward_extreme> portable, avx2;
+    dpb::detail::reward_extremes_portable(d, m, w.data(), phi.data(), n, portable);
+    dpb::detail::reward_extremes_avx2(d, m, w.data(), phi.data(), n, avx2);
+    for (Eigen::Index s = 0; s < m; ++s) {
+      CAPTURE(d, n, m, s);
+      CHECK(std::memcmp(&portable[std::size_t(s)].top, &avx2[std::size_t(s)].top, sizeof(double)) == 0);
+      CHECK(std::memcmp(&portable[std::size_t(s)].bottom, &avx2[std::size_t(s)].bottom, sizeof(double)) == 0);
+      CHECK(portable[std::size_t(s)].best == avx2[std::size_t(s)].best);
+    }
+  }
+#else
+  SUCCEED("this build has no run-time AVX2 dispatch (it has AVX2 or is not x86-64 GCC/Clang)");
+#endif
 }
 
 TEST_CASE("max regret: hand-computed objectives with the reward-range scale", "[baselines][acquisition]") {

@@ -5,6 +5,7 @@
 
 #include <dpb/baselines/acquisition_function.hpp>
 #include <dpb/baselines/detail/blocked_margins.hpp>
+#include <dpb/baselines/detail/reward_extremes.hpp>
 #include <dpb/baselines/detail/random.hpp>
 #include <dpb/baselines/posterior_samples.hpp>
 #include <dpb/baselines/trajectory_pool.hpp>
@@ -79,24 +80,21 @@ class max_regret {
     const Eigen::MatrixXd& w = post.w;
     const Eigen::Index m_count = w.cols();
 
-    // Each sample's best and worst reward over Φ, by blocks of trajectories.
+    // Each sample's best and worst reward over Φ, in one pass over the trajectories
+    // (detail/reward_extremes.hpp): ties stay with the lower trajectory index.
+    std::vector<detail::reward_extreme> extremes;
+    detail::reward_extremes(phi.rows(), m_count, w.data(), phi.data(), phi.cols(), extremes);
     std::vector<Eigen::Index> best(static_cast<std::size_t>(m_count), 0);
-    Eigen::VectorXd top = Eigen::VectorXd::Constant(m_count, -std::numeric_limits<double>::infinity());
-    Eigen::VectorXd bottom = Eigen::VectorXd::Constant(m_count, std::numeric_limits<double>::infinity());
-    detail::for_each_margin_block(phi, w, [&](Eigen::Index j0, const Eigen::MatrixXd& r) {
-      for (Eigen::Index m = 0; m < m_count; ++m) {
-        const auto row = r.row(m);
-        const double hi = row.maxCoeff();
-        if (hi > top(m)) {  // strictly better: ties stay with the lower trajectory index
-          Eigen::Index i = 0;
-          while (row(i) != hi) ++i;
-          top(m) = hi;
-          best[static_cast<std::size_t>(m)] = j0 + i;
-        }
-        bottom(m) = std::min(bottom(m), row.minCoeff());
-      }
-    });
-    if (!top.allFinite() || !bottom.allFinite())
+    Eigen::VectorXd top(m_count), bottom(m_count);
+    bool nan = false;
+    for (Eigen::Index m = 0; m < m_count; ++m) {
+      const auto& e = extremes[static_cast<std::size_t>(m)];
+      top(m) = e.top;
+      bottom(m) = e.bottom;
+      best[static_cast<std::size_t>(m)] = e.best;
+      nan |= e.nan;
+    }
+    if (nan || !top.allFinite() || !bottom.allFinite())
       throw numerical_error(detail::message(who, "a reward w_mᵀΦ(ξ) is not finite"));
 
     // r_m(ξ_{m′}) for every pair: Q = Wᵀ Φ_best.
