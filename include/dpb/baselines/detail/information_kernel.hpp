@@ -55,11 +55,13 @@ inline double information_bits(double log_terms, double spread, double lean, dou
 }
 
 /// Scores candidates [j0, j0 + lanes) (columns of x, d×K) under the samples w (d×M), packet type V.
-/// `xt` is scratch for the tile's transpose (d × information_lanes doubles).
-template <class V>
+/// `xt` is scratch for the tile's transpose (d × information_lanes doubles). Dim > 0 fixes d at
+/// compile time.
+template <class V, int Dim>
 [[gnu::always_inline]] inline void information_tile(Eigen::Index d, Eigen::Index samples, const double* w,
                                                     const double* x, Eigen::Index k, Eigen::Index j0, double* xt,
                                                     double* score) {
+  if constexpr (Dim > 0) d = Dim;
   constexpr int width = packet_traits<V>::lanes;
   constexpr int packets = information_lanes / width;
   static_assert(packets * width == information_lanes);
@@ -118,12 +120,15 @@ template <class V>
 }
 
 /// Scores all K candidates (x, d×K column-major) under the M samples (w, d×M column-major)
-/// into score[0..K), with the packet width of the build. Requires d ≥ 1, M ≥ 1.
+/// into score[0..K), with the packet width of the build (d = 4, the paper's, fixed at compile
+/// time). Requires d ≥ 1, M ≥ 1.
 inline void information_scores_portable(Eigen::Index d, Eigen::Index samples, const double* w, const double* x,
                                         Eigen::Index k, double* score) {
   std::vector<double> xt(static_cast<std::size_t>(d * information_lanes));
-  for (Eigen::Index j0 = 0; j0 < k; j0 += information_lanes)
-    information_tile<information_packet>(d, samples, w, x, k, j0, xt.data(), score);
+  for (Eigen::Index j0 = 0; j0 < k; j0 += information_lanes) {
+    if (d == 4) information_tile<information_packet, 4>(d, samples, w, x, k, j0, xt.data(), score);
+    else information_tile<information_packet, 0>(d, samples, w, x, k, j0, xt.data(), score);
+  }
 }
 
 #if defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX2__)
@@ -137,8 +142,10 @@ __attribute__((target("avx2"))) inline void information_scores_avx2(Eigen::Index
                                                                     const double* w, const double* x,
                                                                     Eigen::Index k, double* score) {
   std::vector<double> xt(static_cast<std::size_t>(d * information_lanes));
-  for (Eigen::Index j0 = 0; j0 < k; j0 += information_lanes)
-    information_tile<information_packet_avx2>(d, samples, w, x, k, j0, xt.data(), score);
+  for (Eigen::Index j0 = 0; j0 < k; j0 += information_lanes) {
+    if (d == 4) information_tile<information_packet_avx2, 4>(d, samples, w, x, k, j0, xt.data(), score);
+    else information_tile<information_packet_avx2, 0>(d, samples, w, x, k, j0, xt.data(), score);
+  }
 }
 
 /// Whether `information_scores` takes the AVX2 twin on this processor.

@@ -75,14 +75,15 @@ struct answer_tiles {
 /// answers l, l + 8, …; the lanes' sums are added in lane order at the end. For the logistic
 /// term each lane multiplies its factors 1 + e^{−|z|} ∈ [1, 2] over 512 tiles and takes one log
 /// per chunk (relative rounding ≤ ~512 ulps per product, below 1e-13 absolute after the log).
-template <margin_term Term, class V>
+/// Dim > 0 fixes d = a.d at compile time.
+template <margin_term Term, class V, int Dim>
 [[gnu::always_inline]] inline double sum_log_likelihood_tiles(const answer_tiles& a, const double* w) {
   constexpr int width = packet_traits<V>::lanes;
   constexpr int packets = likelihood_lanes / width;
   static_assert(packets * width == likelihood_lanes);
   using bits = typename packet_traits<V>::bits;
   constexpr std::uint64_t sign_bit = std::uint64_t{1} << 63;
-  const Eigen::Index d = a.d, tiles = (a.n + likelihood_lanes - 1) / likelihood_lanes;
+  const Eigen::Index d = Dim > 0 ? Dim : a.d, tiles = (a.n + likelihood_lanes - 1) / likelihood_lanes;
   const Eigen::Index ragged = a.n % likelihood_lanes;  // valid lanes of the last tile, 0 if it is full
   const V zero{};
   alignas(64) constexpr double lane_numbers[likelihood_lanes] = {0, 1, 2, 3, 4, 5, 6, 7};
@@ -138,10 +139,12 @@ template <margin_term Term, class V>
   return Term == margin_term::logistic ? -total : total;
 }
 
-/// `sum_log_likelihood_tiles` with the widest packet of the build.
+/// `sum_log_likelihood_tiles` with the widest packet of the build (d = 4, the paper's, fixed at
+/// compile time).
 template <margin_term Term>
 double sum_log_likelihood_portable(const answer_tiles& a, const double* w) {
-  return sum_log_likelihood_tiles<Term, information_packet>(a, w);
+  if (a.d == 4) return sum_log_likelihood_tiles<Term, information_packet, 4>(a, w);
+  return sum_log_likelihood_tiles<Term, information_packet, 0>(a, w);
 }
 
 #ifdef DPB_INFORMATION_AVX2_DISPATCH
@@ -150,7 +153,8 @@ double sum_log_likelihood_portable(const answer_tiles& a, const double* w) {
 /// processor with it: the same operations per lane, so bit-identical sums.
 template <margin_term Term>
 __attribute__((target("avx2"))) double sum_log_likelihood_avx2(const answer_tiles& a, const double* w) {
-  return sum_log_likelihood_tiles<Term, information_packet_avx2>(a, w);
+  if (a.d == 4) return sum_log_likelihood_tiles<Term, information_packet_avx2, 4>(a, w);
+  return sum_log_likelihood_tiles<Term, information_packet_avx2, 0>(a, w);
 }
 #endif
 

@@ -21,10 +21,12 @@ namespace dpb::detail {
 /// Scores candidates [j0, j0 + information_lanes) of x (d×K) under the samples w (d×M), packet
 /// type V: with g_m = 1 − e^{−|z_m|} the two sums of `volume_removal` are (Σg ± Σ g sign z)/2,
 /// so the score is max(0, (Σg − |Σ g sign z|)/2). `xt` is scratch for the tile's transpose.
-template <class V>
+/// Dim > 0 fixes d at compile time.
+template <class V, int Dim>
 [[gnu::always_inline]] inline void volume_tile(Eigen::Index d, Eigen::Index samples, const double* w,
                                                const double* x, Eigen::Index k, Eigen::Index j0, double* xt,
                                                double* score) {
+  if constexpr (Dim > 0) d = Dim;
   constexpr int width = packet_traits<V>::lanes;
   constexpr int packets = information_lanes / width;
   using bits = typename packet_traits<V>::bits;
@@ -69,12 +71,15 @@ template <class V>
 }
 
 /// Scores all K candidates (x, d×K column-major) under the M samples (w, d×M column-major) into
-/// score[0..K), with the packet width of the build. Requires d ≥ 1, M ≥ 1.
+/// score[0..K), with the packet width of the build (d = 4, the paper's, fixed at compile time).
+/// Requires d ≥ 1, M ≥ 1.
 inline void volume_scores_portable(Eigen::Index d, Eigen::Index samples, const double* w, const double* x,
                                    Eigen::Index k, double* score) {
   std::vector<double> xt(static_cast<std::size_t>(d * information_lanes));
-  for (Eigen::Index j0 = 0; j0 < k; j0 += information_lanes)
-    volume_tile<information_packet>(d, samples, w, x, k, j0, xt.data(), score);
+  for (Eigen::Index j0 = 0; j0 < k; j0 += information_lanes) {
+    if (d == 4) volume_tile<information_packet, 4>(d, samples, w, x, k, j0, xt.data(), score);
+    else volume_tile<information_packet, 0>(d, samples, w, x, k, j0, xt.data(), score);
+  }
 }
 
 #ifdef DPB_INFORMATION_AVX2_DISPATCH
@@ -85,8 +90,10 @@ __attribute__((target("avx2"))) inline void volume_scores_avx2(Eigen::Index d, E
                                                                const double* w, const double* x, Eigen::Index k,
                                                                double* score) {
   std::vector<double> xt(static_cast<std::size_t>(d * information_lanes));
-  for (Eigen::Index j0 = 0; j0 < k; j0 += information_lanes)
-    volume_tile<information_packet_avx2>(d, samples, w, x, k, j0, xt.data(), score);
+  for (Eigen::Index j0 = 0; j0 < k; j0 += information_lanes) {
+    if (d == 4) volume_tile<information_packet_avx2, 4>(d, samples, w, x, k, j0, xt.data(), score);
+    else volume_tile<information_packet_avx2, 0>(d, samples, w, x, k, j0, xt.data(), score);
+  }
 }
 #endif
 
