@@ -6,9 +6,17 @@
 #include <Eigen/Core>
 #include <benchmark/benchmark.h>
 
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cstdint>
+#include <cstdlib>
+#include <exception>
+#include <iostream>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -57,9 +65,9 @@ inline void save_npy(const std::filesystem::path& path, double v) {
   detail::write_npy(path, "<f8", {1}, &v, sizeof v);
 }
 
-/// `--dpb_export=DIR` among the arguments: DIR (and the argument removed), else empty.
-inline std::filesystem::path export_dir(int& argc, char** argv) {
-  const std::string flag = "--dpb_export=";
+/// The value of `--name=VALUE` among the arguments (and the argument removed), if there is one.
+inline std::optional<std::string> take_option(int& argc, char** argv, const std::string& name) {
+  const std::string flag = name + "=";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a.rfind(flag, 0) == 0) {
@@ -68,7 +76,76 @@ inline std::filesystem::path export_dir(int& argc, char** argv) {
       return a.substr(flag.size());
     }
   }
-  return {};
+  return std::nullopt;
+}
+
+/// Whether the flag `--name` is among the arguments (and the argument removed).
+inline bool take_flag(int& argc, char** argv, const std::string& name) {
+  for (int i = 1; i < argc; ++i) {
+    if (argv[i] == name) {
+      for (int j = i; j + 1 < argc; ++j) argv[j] = argv[j + 1];
+      --argc;
+      return true;
+    }
+  }
+  return false;
+}
+
+/// The sizes `--dpb_scaling` asks a benchmark program for: none (its own problems), the sizes of
+/// `bench/compare --scaling`, or (`--dpb_scaling=quick`) only their smaller ones, for trying out
+/// the driver.
+enum class scaling { off, full, quick };
+
+/// `--dpb_scaling` or `--dpb_scaling=full|quick` among the arguments (and the argument removed).
+inline scaling take_scaling(int& argc, char** argv) {
+  if (take_flag(argc, argv, "--dpb_scaling")) return scaling::full;
+  const auto value = take_option(argc, argv, "--dpb_scaling");
+  if (!value) return scaling::off;
+  if (*value == "full") return scaling::full;
+  if (*value == "quick") return scaling::quick;
+  throw std::invalid_argument("--dpb_scaling=" + *value + ": expected full or quick");
+}
+
+/// `--dpb_export=DIR` among the arguments: DIR (and the argument removed), else empty.
+inline std::filesystem::path export_dir(int& argc, char** argv) {
+  return take_option(argc, argv, "--dpb_export").value_or("");
+}
+
+/// The peak resident set (ru_maxrss from wait4, in bytes) of a forked copy of this process that
+/// runs `work` and exits. The copy starts with this process's pages, so what `work` adds is the
+/// difference to a copy that runs nothing. (The driver cannot read this from its own child: on
+/// Linux a process's ru_maxrss keeps the peak of the process it was exec'd from, the driver.)
+template <class Work>
+long forked_peak_rss(Work&& work) {
+  std::cout.flush();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    int code = 0;
+    try {
+      work();
+    } catch (const std::exception& e) {
+      std::cerr << e.what() << "\n";
+      code = 1;
+    }
+    std::cout.flush();
+    std::_Exit(code);
+  }
+  int status = 0;
+  rusage usage{};
+  if (::wait4(pid, &status, 0, &usage) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error("the measured child process failed");
+  return long(usage.ru_maxrss) * 1024;  // KiB on Linux
+}
+
+/// The --dpb_rss mode of a benchmark program: prints `baseline_rss B` (the peak resident set of a
+/// forked copy that runs nothing) and `peak_rss P` (of one that runs `work`), in bytes.
+template <class Work>
+int report_peak_rss(Work&& work) {
+  const long baseline = forked_peak_rss([] {});
+  const long peak = forked_peak_rss(work);
+  std::cout << "baseline_rss " << baseline << "\npeak_rss " << peak << "\n";
+  return 0;
 }
 
 /// The main of a benchmark program that can also export its problems: with --dpb_export=DIR it
