@@ -120,25 +120,6 @@ void information_kernel(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * x.cols() * w.cols());
 }
 
-void register_benchmarks() {
-  const auto selection = [](benchmark::internal::Benchmark* b) {
-    b->Arg(10)->Arg(100)->Arg(400)->Unit(benchmark::kMillisecond);
-  };
-  selection(benchmark::RegisterBenchmark("select<dpb::greedy_learner>", select<dpb::greedy_learner>));
-  selection(benchmark::RegisterBenchmark("select<dpb::medoid_learner>", select<dpb::medoid_learner>));
-  selection(benchmark::RegisterBenchmark("select<dpb::dpp_learner>", select<dpb::dpp_learner>));
-  selection(benchmark::RegisterBenchmark("select<dpb::information_learner>", select<dpb::information_learner>));
-  selection(benchmark::RegisterBenchmark("select<dpb::max_regret_learner>", select<dpb::max_regret_learner>));
-  selection(benchmark::RegisterBenchmark("select<dpb::random_learner>", select<dpb::random_learner>));
-  benchmark::RegisterBenchmark("information_kernel", information_kernel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
-  const auto update = [](benchmark::internal::Benchmark* b) {
-    b->Arg(10)->Arg(100)->Arg(390)->Arg(400)->Unit(benchmark::kMillisecond);
-  };
-  update(benchmark::RegisterBenchmark("posterior_update<dpb::adaptive_metropolis, dpb::clipped_exponential_likelihood>",
-                                      posterior_update<dpb::adaptive_metropolis, dpb::clipped_exponential_likelihood>));
-  update(benchmark::RegisterBenchmark("posterior_update<dpb::random_walk_metropolis, dpb::logistic_likelihood>",
-                                      posterior_update<dpb::random_walk_metropolis, dpb::logistic_likelihood>));
-}
 
 /// The scaling sizes (K, M): K at M = 100, then M at K = 20,000 (with --dpb_scaling=quick only
 /// K ≤ 20,000 and M ≤ 100).
@@ -175,6 +156,31 @@ void exp_floor(benchmark::State& state) {
 /// Max Regret's rewards w_mᵀΦ(ξ) for its 2K trajectories and M samples: 2K·M·d multiply–adds.
 void regret_floor(benchmark::State& state) {
   dpb_bench::muladd_floor(state, 2 * state.range(0) * state.range(1) * d, dpb_bench::floor_isa(state.range(2)));
+}
+
+void register_benchmarks() {
+  const auto selection = [](benchmark::internal::Benchmark* b) {
+    b->Arg(10)->Arg(100)->Arg(400)->Unit(benchmark::kMillisecond);
+  };
+  selection(benchmark::RegisterBenchmark("select<dpb::greedy_learner>", select<dpb::greedy_learner>));
+  selection(benchmark::RegisterBenchmark("select<dpb::medoid_learner>", select<dpb::medoid_learner>));
+  selection(benchmark::RegisterBenchmark("select<dpb::dpp_learner>", select<dpb::dpp_learner>));
+  selection(benchmark::RegisterBenchmark("select<dpb::information_learner>", select<dpb::information_learner>));
+  selection(benchmark::RegisterBenchmark("select<dpb::max_regret_learner>", select<dpb::max_regret_learner>));
+  selection(benchmark::RegisterBenchmark("select<dpb::random_learner>", select<dpb::random_learner>));
+  benchmark::RegisterBenchmark("information_kernel", information_kernel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+  // The floors of the selections at K = 20,000, M = 100 (see register_scaling).
+  for (const std::int64_t work : {0, 1})
+    benchmark::RegisterBenchmark("exp_floor", exp_floor)->Args({20000, 100, work})->Unit(benchmark::kMillisecond);
+  for (const std::int64_t isa : {0, 1})
+    benchmark::RegisterBenchmark("regret_floor", regret_floor)->Args({20000, 100, isa})->Unit(benchmark::kMillisecond);
+  const auto update = [](benchmark::internal::Benchmark* b) {
+    b->Arg(10)->Arg(100)->Arg(390)->Arg(400)->Unit(benchmark::kMillisecond);
+  };
+  update(benchmark::RegisterBenchmark("posterior_update<dpb::adaptive_metropolis, dpb::clipped_exponential_likelihood>",
+                                      posterior_update<dpb::adaptive_metropolis, dpb::clipped_exponential_likelihood>));
+  update(benchmark::RegisterBenchmark("posterior_update<dpb::random_walk_metropolis, dpb::logistic_likelihood>",
+                                      posterior_update<dpb::random_walk_metropolis, dpb::logistic_likelihood>));
 }
 
 template <class Learner>

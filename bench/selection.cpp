@@ -107,12 +107,6 @@ void export_problems(const std::filesystem::path& dir) {
   }
 }
 
-void register_benchmarks() {
-  for (const auto& p : problems) {
-    benchmark::RegisterBenchmark("ask", ask)->Args({p[0], p[1], p[2]})->Unit(benchmark::kMicrosecond);
-    benchmark::RegisterBenchmark("stream", stream)->Args({p[0], p[1]})->Unit(benchmark::kMicrosecond);
-  }
-}
 
 /// The scaling sizes (K, d): K at d = 4, then d at K = 20,000; b = 10 throughout. With
 /// --dpb_scaling=quick only K ≤ 10⁵ and d ≤ 16.
@@ -167,6 +161,16 @@ constexpr std::int64_t eq4_muladds(std::int64_t d) { return d * (d + 5) / 2; }
 void muladd_floor(benchmark::State& state) {
   const std::int64_t k = state.range(0), d = state.range(1);
   dpb_bench::muladd_floor(state, k * eq4_muladds(d), dpb_bench::floor_isa(state.range(2)));
+}
+
+/// The problems' own benchmarks: ask, the memory floor and the arithmetic floor of each.
+void register_benchmarks() {
+  for (const auto& p : problems) {
+    benchmark::RegisterBenchmark("ask", ask)->Args({p[0], p[1], p[2]})->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark("stream", stream)->Args({p[0], p[1]})->Unit(benchmark::kMicrosecond);
+    for (const std::int64_t isa : {0, 1})
+      benchmark::RegisterBenchmark("muladd_floor", muladd_floor)->Args({p[0], p[1], isa})->Unit(benchmark::kMicrosecond);
+  }
 }
 
 void export_scaling(const std::filesystem::path& dir) {

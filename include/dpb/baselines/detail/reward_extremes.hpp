@@ -60,7 +60,9 @@ template <class V, int Dim>
       for (Eigen::Index i = 0; i < d; ++i)
         for (int l = 0; l < information_lanes; ++l) {
           const Eigen::Index j = b0 + t * information_lanes + l;
-          xt[static_cast<std::size_t>((t * d + i) * information_lanes + l)] = j < n ? phi[j * d + i] : 0.0;
+          // Lanes past the last trajectory repeat it: the same rewards, so no extreme changes,
+          // and on a tie the real trajectory's lower index wins.
+          xt[static_cast<std::size_t>((t * d + i) * information_lanes + l)] = phi[std::min(j, n - 1) * d + i];
         }
     for (std::size_t m = 0; m < m_count; ++m) {
       const double* wm = w + static_cast<Eigen::Index>(m) * d;
@@ -79,12 +81,11 @@ template <class V, int Dim>
             std::memcpy(&xi, x + i * information_lanes + p * width, sizeof(V));
             r += wm[i] * xi;
           }
-          const mask live = lane_index[p] < double(n - j0);  // the lanes that hold a trajectory
-          nan |= (r != r) & live;
-          const mask up = (r > h[p]) & live, down = (r < b[p]) & live;
+          nan |= r != r;
+          const mask up = r > h[p];
           h[p] = up ? r : h[p];
           a[p] = up ? lane_index[p] + double(j0) : a[p];
-          b[p] = down ? r : b[p];
+          b[p] = r < b[p] ? r : b[p];
         }
       }
       std::memcpy(hi.data() + k, h, sizeof h);
