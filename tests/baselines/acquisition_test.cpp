@@ -213,7 +213,7 @@ TEST_CASE("information kernel: the packet e^{-a} is within 2 ulp of std::exp", "
   // the two may differ by 2 ulp. Above the 708 cutoff the packet result is exactly 0.
   std::mt19937_64 rng{Catch::rngSeed()};
   std::uniform_real_distribution<double> wide(0.0, 708.0), narrow(0.0, 1.0);
-  using packet = dpb::detail::information_packet;
+  using packet = dpb::detail::tile_packet;
   constexpr int lanes = dpb::detail::packet_traits<packet>::lanes;
   double worst = 0.0, worst_at = 0.0;
   const auto check = [&](const double (&a)[lanes]) {
@@ -260,8 +260,8 @@ TEST_CASE("information kernel: the packet e^{-a} is within 2 ulp of std::exp", "
 
 TEST_CASE("information kernel: the AVX2 twin's scores are bit-identical to the portable kernel's",
           "[baselines][acquisition][dispatch]") {
-#ifdef DPB_INFORMATION_AVX2_DISPATCH
-  if (!dpb::detail::information_uses_avx2()) {
+#ifdef DPB_TILE_AVX2_DISPATCH
+  if (!dpb::detail::tiles_use_avx2()) {
     WARN("this processor has no AVX2: only the portable kernel runs here");
     return;
   }
@@ -271,7 +271,8 @@ TEST_CASE("information kernel: the AVX2 twin's scores are bit-identical to the p
     Eigen::MatrixXd x(d, k), w(d, m);
     for (auto& v : x.reshaped()) v = 3.0 * normal(rng);
     for (auto& v : w.reshaped()) v = normal(rng);
-    x.col(0).setConstant(400.0);  // margins beyond the exp cutoff
+    x.col(0).setConstant(1000.0);  // under sample 0 = (1, …, 1)/√d a margin of 1000√d, beyond the exp cutoff
+    w.col(0).setConstant(1.0 / std::sqrt(double(d)));
     x.col(1).setZero();
     Eigen::VectorXd portable(k), avx2(k);
     dpb::detail::information_scores_portable(d, m, w.data(), x.data(), k, portable.data());
@@ -287,8 +288,8 @@ TEST_CASE("information kernel: the AVX2 twin's scores are bit-identical to the p
 
 TEST_CASE("volume kernel: the AVX2 twin's scores are bit-identical to the portable kernel's",
           "[baselines][acquisition][dispatch]") {
-#ifdef DPB_VOLUME_AVX2_DISPATCH
-  if (!dpb::detail::information_uses_avx2()) {
+#ifdef DPB_TILE_AVX2_DISPATCH
+  if (!dpb::detail::tiles_use_avx2()) {
     WARN("this processor has no AVX2: only the portable kernel runs here");
     return;
   }
@@ -298,7 +299,8 @@ TEST_CASE("volume kernel: the AVX2 twin's scores are bit-identical to the portab
     Eigen::MatrixXd x(d, k), w(d, m);
     for (auto& v : x.reshaped()) v = 3.0 * normal(rng);
     for (auto& v : w.reshaped()) v = normal(rng);
-    x.col(0).setConstant(400.0);  // margins beyond the exp cutoff
+    x.col(0).setConstant(1000.0);  // under sample 0 = (1, …, 1)/√d a margin of 1000√d, beyond the exp cutoff
+    w.col(0).setConstant(1.0 / std::sqrt(double(d)));
     x.col(1).setZero();
     Eigen::VectorXd portable(k), avx2(k);
     dpb::detail::volume_scores_portable(d, m, w.data(), x.data(), k, portable.data());
@@ -344,6 +346,7 @@ TEST_CASE("reward extremes: each sample's best (lowest index on ties) and worst 
     for (auto& v : phi.reshaped()) v = normal(rng);
     for (auto& v : w.reshaped()) v = normal(rng);
     phi.col(n - 1) = phi.col(n / 2) = phi.col(1);  // equal rewards in three tiles' lanes
+    if (n > 8) phi.col(8) = phi.col(7);  // a tie whose lower index (7) sits in the higher lane
     std::vector<dpb::detail::reward_extreme> got;
     dpb::detail::reward_extremes(d, m, w.data(), phi.data(), n, got);
     REQUIRE(got.size() == std::size_t(m));
@@ -385,8 +388,8 @@ TEST_CASE("reward extremes: each sample's best (lowest index on ties) and worst 
 
 TEST_CASE("reward extremes: the AVX2 twin finds the same extremes as the portable kernel",
           "[baselines][acquisition][dispatch]") {
-#ifdef DPB_REWARD_AVX2_DISPATCH
-  if (!dpb::detail::information_uses_avx2()) {
+#ifdef DPB_TILE_AVX2_DISPATCH
+  if (!dpb::detail::tiles_use_avx2()) {
     WARN("this processor has no AVX2: only the portable kernel runs here");
     return;
   }

@@ -83,10 +83,10 @@ TEST_CASE("likelihood kernel: tiled sums equal the sum of log_prob, ragged tiles
                              std::pair{9, 33}, std::pair{4, 4109}}) {
     Eigen::MatrixXd psi(d, n);
     for (auto& v : psi.reshaped()) v = 2.0 * normal(rng);
-    if (n > 7) psi.col(3) *= 1e3;  // margins beyond the exp cutoff
     Eigen::VectorXd w(d);
     for (auto& v : w) v = normal(rng);
     w /= 1.5 * w.norm();
+    if (n > 7) psi.col(3) = (1e3 / w.squaredNorm()) * w;  // margin 1000, beyond the exp cutoff
     dpb::detail::answer_tiles tiles;
     tiles.assign(psi);
     CAPTURE(d, n);
@@ -115,8 +115,8 @@ TEST_CASE("likelihood kernel: a NaN answer gives a NaN sum", "[baselines][likeli
 
 TEST_CASE("likelihood kernel: the AVX2 twin's sums are bit-identical to the portable kernel's",
           "[baselines][likelihood][dispatch]") {
-#ifdef DPB_LIKELIHOOD_AVX2_DISPATCH
-  if (!dpb::detail::information_uses_avx2()) {
+#ifdef DPB_TILE_AVX2_DISPATCH
+  if (!dpb::detail::tiles_use_avx2()) {
     WARN("this processor has no AVX2: only the portable kernel runs here");
     return;
   }
@@ -125,12 +125,13 @@ TEST_CASE("likelihood kernel: the AVX2 twin's sums are bit-identical to the port
   for (const auto& [d, n] : {std::pair{4, 390}, std::pair{1, 5}, std::pair{7, 4200}}) {
     Eigen::MatrixXd psi(d, n);
     for (auto& v : psi.reshaped()) v = 3.0 * normal(rng);
-    psi.col(0).setConstant(400.0);
+    psi.col(0).setConstant(1000.0);  // under trial 0's w = (1, …, 1)/√d a margin of 1000√d, beyond the exp cutoff
     dpb::detail::answer_tiles tiles;
     tiles.assign(psi);
     for (int trial = 0; trial < 20; ++trial) {
       Eigen::VectorXd w(d);
       for (auto& v : w) v = normal(rng);
+      if (trial == 0) w.setConstant(1.0 / std::sqrt(double(d)));
       CAPTURE(d, n, trial);
       using dpb::detail::margin_term;
       const double c0 = dpb::detail::sum_log_likelihood_portable<margin_term::clipped>(tiles, w.data());

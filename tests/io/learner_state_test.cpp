@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 namespace {
 
@@ -125,9 +126,9 @@ TEST_CASE("save/load: the bandit refuses a design matrix that is not positive de
 
 namespace {
 
-/// The state's `log_density` field with every finite density moved by `relative` of itself (the
-/// field is "M v1 v2 …" in hexadecimal floating point), re-signed. (A sample that its scaling to
-/// unit norm left a rounding outside the ball has density −∞, which stays.)
+/// The state with every finite density of its `log_density` field ("M v1 v2 …" in hexadecimal
+/// floating point) moved by `relative` of itself, re-signed. A sample that its scaling to unit
+/// norm left a rounding outside the ball has density −∞; that one stays.
 std::string moved_densities(const std::string& state, double relative) {
   const std::string key = "\nlog_density ";
   const auto begin = state.find(key) + key.size(), end = state.find('\n', begin);
@@ -141,7 +142,12 @@ std::string moved_densities(const std::string& state, double relative) {
     const double v = std::strtod(token.c_str(), nullptr);
     char buffer[64];
     std::snprintf(buffer, sizeof buffer, " %a", v + relative * std::abs(v));
-    value += std::isfinite(v) ? std::string(buffer) : " " + token;
+    if (std::isfinite(v)) {
+      value.append(buffer);
+    } else {
+      value += ' ';
+      value.append(token);
+    }
   }
   return dpb_test::with_field(state, "log_density", value);
 }
@@ -153,9 +159,10 @@ TEMPLATE_TEST_CASE("save/load: a Bayesian learner's log densities load within th
                    "[io][state][errors]", dpb::greedy_learner, dpb::information_learner) {
   const TestType learner = run<TestType>(11, 24);
   const std::string state = saved(learner);
-  const Eigen::ArrayXd& density = learner.posterior().log_density.array();
-  const auto moves = density.isFinite() && density != 0.0;
+  const Eigen::ArrayXd density = learner.posterior().log_density.array();
+  const Eigen::Array<bool, Eigen::Dynamic, 1> moves = density.isFinite() && density != 0.0;
   REQUIRE(moves.count() > 0);
+  REQUIRE((density.isFinite() && density.abs() > 0.02).count() > 0);  // 1e-8 of it exceeds the tolerance
 
   // 1e-13 relative: what summing the same terms in another order can change.
   TestType near = run<TestType>(5, 3);
@@ -174,4 +181,25 @@ TEMPLATE_TEST_CASE("save/load: a Bayesian learner's log densities load within th
   const std::string before = saved(far);
   CHECK_THROWS_AS(load_text(far, moved_densities(state, 1e-8)), dpb::format_error);
   CHECK(saved(far) == before);
+
+  // A finite density stored as −∞ or +∞ is refused, however far the tolerance would stretch.
+  Eigen::Index finite = 0;
+  while (!std::isfinite(density(finite))) ++finite;
+  for (const char* infinity : {"-inf", "inf"}) {
+    const std::string key = "\nlog_density ";
+    const auto begin = state.find(key) + key.size(), end = state.find('\n', begin);
+    std::istringstream in(state.substr(begin, end - begin));
+    std::size_t m = 0;
+    in >> m;
+    std::string value = std::to_string(m);
+    for (std::size_t j = 0; j < m; ++j) {
+      std::string token;
+      in >> token;
+      value += ' ';
+      value.append(Eigen::Index(j) == finite ? std::string_view(infinity) : std::string_view(token));
+    }
+    CAPTURE(infinity);
+    CHECK_THROWS_AS(load_text(far, dpb_test::with_field(state, "log_density", value)), dpb::format_error);
+    CHECK(saved(far) == before);
+  }
 }

@@ -324,12 +324,14 @@ class bayesian_learner {
       if (!(posterior_.w.col(j).norm() <= 1.0 + 1e-12))
         detail::fail_format(where, "posterior sample ", j, " lies outside the unit ball");
       // The answers' log density again, up to the rounding of its summation order, so that a
-      // state saved by a build that summed in another order loads: 1e-10 relative, far above
-      // that rounding (~1e-13) and far below what changing an answer or a sample moves it by
-      // unless that answer's margin is itself below ~1e-10.
+      // state saved by a build that summed in another order loads: equal, or both finite within
+      // 1e-10·(1 + |stored|), far above that rounding (~n·1e-16 relative for n answers, every
+      // term ≤ 0); a changed answer or sample passes only if it moves the density by less. An
+      // infinite stored density must equal the recomputed one.
       const double density = f(posterior_.w.col(j)), stored = posterior_.log_density(j);
-      if (!(density == stored) && !(std::isnan(density) && std::isnan(stored)) &&
-          !(std::abs(density - stored) <= 1e-10 * (1.0 + std::abs(stored))))
+      const bool close = std::isfinite(density) && std::isfinite(stored) &&
+                         std::abs(density - stored) <= 1e-10 * (1.0 + std::abs(stored));
+      if (!(density == stored) && !close)
         detail::fail_format(where, "the log density of posterior sample ", j, " is ", posterior_.log_density(j),
                             " but the answers give ", density);
     }

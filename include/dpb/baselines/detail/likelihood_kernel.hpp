@@ -9,8 +9,8 @@
 /// portable kernel (no fused multiply-add), so the sums are bit-identical on both.
 
 #include <dpb/baselines/clipped_exponential_likelihood.hpp>
-#include <dpb/baselines/detail/information_kernel.hpp>
 #include <dpb/baselines/detail/packet_exp.hpp>
+#include <dpb/baselines/detail/tile_kernel.hpp>
 #include <dpb/baselines/logistic_likelihood.hpp>
 
 #include <Eigen/Core>
@@ -21,12 +21,6 @@
 #include <vector>
 
 namespace dpb::detail {
-
-/// Answers per tile (one per lane); the packets of the build split a tile evenly.
-inline constexpr int likelihood_lanes = information_lanes;
-
-/// Tiles per partial product Π(1 + e) of a lane: 512 factors in [1, 2] stay below 2^512.
-inline constexpr Eigen::Index likelihood_log_chunk = 512;
 
 /// The per-answer term log ℓ(z) a kernel evaluates.
 enum class margin_term {
@@ -51,7 +45,7 @@ struct likelihood_kernel_of<logistic_likelihood> {
   static constexpr margin_term term = margin_term::logistic;
 };
 
-/// The answers ψ_i (columns of a d×n matrix) in tiles of `likelihood_lanes`: entry i of answer
+/// The answers ψ_i (columns of a d×n matrix) in tiles of `tile_lanes`: entry i of answer
 /// 8t + l at data[(t·d + i)·8 + l]; the lanes past n in the last tile hold 0 and are masked.
 struct answer_tiles {
   Eigen::Index d = 0;
@@ -62,11 +56,11 @@ struct answer_tiles {
   void assign(const Psi& psi) {
     d = psi.rows();
     n = psi.cols();
-    const Eigen::Index tiles = (n + likelihood_lanes - 1) / likelihood_lanes;
-    data.assign(static_cast<std::size_t>(tiles * d * likelihood_lanes), 0.0);
+    const Eigen::Index tiles = (n + tile_lanes - 1) / tile_lanes;
+    data.assign(static_cast<std::size_t>(tiles * d * tile_lanes), 0.0);
     for (Eigen::Index s = 0; s < n; ++s)
       for (Eigen::Index i = 0; i < d; ++i)
-        data[static_cast<std::size_t>(((s / likelihood_lanes) * d + i) * likelihood_lanes + s % likelihood_lanes)] =
+        data[static_cast<std::size_t>(((s / tile_lanes) * d + i) * tile_lanes + s % tile_lanes)] =
             psi(i, s);
   }
 };
@@ -79,35 +73,26 @@ struct answer_tiles {
 template <margin_term Term, class V, int Dim>
 [[gnu::always_inline]] inline double sum_log_likelihood_tiles(const answer_tiles& a, const double* w) {
   constexpr int width = packet_traits<V>::lanes;
-  constexpr int packets = likelihood_lanes / width;
-  static_assert(packets * width == likelihood_lanes);
+  constexpr int packets = tile_lanes / width;
+  static_assert(packets * width == tile_lanes);
   using bits = typename packet_traits<V>::bits;
   constexpr std::uint64_t sign_bit = std::uint64_t{1} << 63;
-  const Eigen::Index d = Dim > 0 ? Dim : a.d, tiles = (a.n + likelihood_lanes - 1) / likelihood_lanes;
-  const Eigen::Index ragged = a.n % likelihood_lanes;  // valid lanes of the last tile, 0 if it is full
+  const Eigen::Index d = Dim > 0 ? Dim : a.d, tiles = (a.n + tile_lanes - 1) / tile_lanes;
+  const Eigen::Index ragged = a.n % tile_lanes;  // valid lanes of the last tile, 0 if it is full
   const V zero{};
-  alignas(64) constexpr double lane_numbers[likelihood_lanes] = {0, 1, 2, 3, 4, 5, 6, 7};
   V lane_index[packets];
-  for (int p = 0; p < packets; ++p) std::memcpy(&lane_index[p], lane_numbers + p * width, sizeof(V));
+  lane_numbers(lane_index);
 
   V sum[packets], product[packets];
-  alignas(64) double log_terms[likelihood_lanes] = {};
+  alignas(64) double log_terms[tile_lanes] = {};
   for (int p = 0; p < packets; ++p) {
     sum[p] = zero;
     product[p] = zero + 1.0;
   }
   const double* x = a.data.data();
-  for (Eigen::Index t = 0; t < tiles; ++t, x += d * likelihood_lanes) {
+  for (Eigen::Index t = 0; t < tiles; ++t, x += d * tile_lanes) {
     V z[packets];
-    for (int p = 0; p < packets; ++p) z[p] = zero;
-    for (Eigen::Index i = 0; i < d; ++i) {
-      const double wi = w[i];
-      for (int p = 0; p < packets; ++p) {
-        V xi;
-        std::memcpy(&xi, x + i * likelihood_lanes + p * width, sizeof(V));
-        z[p] += wi * xi;
-      }
-    }
+    tile_margins<V, Dim>(d, w, x, z);
     const bool masked = ragged != 0 && t == tiles - 1;
     for (int p = 0; p < packets; ++p) {
       if constexpr (Term == margin_term::clipped) {
@@ -124,18 +109,18 @@ template <margin_term Term, class V, int Dim>
       }
     }
     if constexpr (Term == margin_term::logistic) {
-      if ((t + 1) % likelihood_log_chunk == 0 || t == tiles - 1) {
-        alignas(64) double prod[likelihood_lanes];
+      if ((t + 1) % log_chunk == 0 || t == tiles - 1) {
+        alignas(64) double prod[tile_lanes];
         std::memcpy(prod, product, sizeof prod);
-        for (int l = 0; l < likelihood_lanes; ++l) log_terms[l] += std::log(prod[l]);
+        for (int l = 0; l < tile_lanes; ++l) log_terms[l] += std::log(prod[l]);
         for (int p = 0; p < packets; ++p) product[p] = zero + 1.0;
       }
     }
   }
-  alignas(64) double lanes[likelihood_lanes];
+  alignas(64) double lanes[tile_lanes];
   std::memcpy(lanes, sum, sizeof lanes);
   double total = 0.0;
-  for (int l = 0; l < likelihood_lanes; ++l) total += lanes[l] + log_terms[l];
+  for (int l = 0; l < tile_lanes; ++l) total += lanes[l] + log_terms[l];
   return Term == margin_term::logistic ? -total : total;
 }
 
@@ -143,27 +128,26 @@ template <margin_term Term, class V, int Dim>
 /// compile time).
 template <margin_term Term>
 double sum_log_likelihood_portable(const answer_tiles& a, const double* w) {
-  if (a.d == 4) return sum_log_likelihood_tiles<Term, information_packet, 4>(a, w);
-  return sum_log_likelihood_tiles<Term, information_packet, 0>(a, w);
+  if (a.d == 4) return sum_log_likelihood_tiles<Term, tile_packet, 4>(a, w);
+  return sum_log_likelihood_tiles<Term, tile_packet, 0>(a, w);
 }
 
-#ifdef DPB_INFORMATION_AVX2_DISPATCH
-#define DPB_LIKELIHOOD_AVX2_DISPATCH 1
+#ifdef DPB_TILE_AVX2_DISPATCH
 /// `sum_log_likelihood_portable` on 256-bit registers, for a build without AVX2 running on a
 /// processor with it: the same operations per lane, so bit-identical sums.
 template <margin_term Term>
 __attribute__((target("avx2"))) double sum_log_likelihood_avx2(const answer_tiles& a, const double* w) {
-  if (a.d == 4) return sum_log_likelihood_tiles<Term, information_packet_avx2, 4>(a, w);
-  return sum_log_likelihood_tiles<Term, information_packet_avx2, 0>(a, w);
+  if (a.d == 4) return sum_log_likelihood_tiles<Term, tile_packet_avx2, 4>(a, w);
+  return sum_log_likelihood_tiles<Term, tile_packet_avx2, 0>(a, w);
 }
 #endif
 
 /// Σ_i log ℓ(ψ_iᵀw): the portable kernel, or its AVX2 twin when the build lacks AVX2 and the
-/// processor has it (`information_uses_avx2()` says which).
+/// processor has it (`tiles_use_avx2()` says which).
 template <margin_term Term>
 double sum_log_likelihood(const answer_tiles& a, const double* w) {
-#ifdef DPB_LIKELIHOOD_AVX2_DISPATCH
-  if (information_uses_avx2()) return sum_log_likelihood_avx2<Term>(a, w);
+#ifdef DPB_TILE_AVX2_DISPATCH
+  if (tiles_use_avx2()) return sum_log_likelihood_avx2<Term>(a, w);
 #endif
   return sum_log_likelihood_portable<Term>(a, w);
 }

@@ -6,7 +6,7 @@
 /// stored. A build without AVX2 running on a processor with it takes an AVX2 twin that does the
 /// same operations per lane, so the extremes and their indices are identical.
 
-#include <dpb/baselines/detail/information_kernel.hpp>
+#include <dpb/baselines/detail/tile_kernel.hpp>
 
 #include <Eigen/Core>
 
@@ -35,52 +35,44 @@ template <class V, int Dim>
                                                          const double* phi, Eigen::Index n,
                                                          std::vector<reward_extreme>& out) {
   if constexpr (Dim > 0) d = Dim;
-  constexpr int width = packet_traits<V>::lanes;
-  constexpr int packets = information_lanes / width;
+  constexpr int packets = tile_lanes / packet_traits<V>::lanes;
   const V zero{};
   using mask = decltype(zero < zero);  // the lanewise comparison result
-  alignas(64) constexpr double lane_numbers[information_lanes] = {0, 1, 2, 3, 4, 5, 6, 7};
   V lane_index[packets];
-  for (int p = 0; p < packets; ++p) std::memcpy(&lane_index[p], lane_numbers + p * width, sizeof(V));
+  lane_numbers(lane_index);
 
   // Per sample and lane: the running maximum, its trajectory index and the running minimum.
   const auto m_count = static_cast<std::size_t>(samples);
-  std::vector<double> hi(m_count * information_lanes, -std::numeric_limits<double>::infinity());
-  std::vector<double> lo(m_count * information_lanes, std::numeric_limits<double>::infinity());
-  std::vector<double> at(m_count * information_lanes, 0.0);
+  std::vector<double> hi(m_count * tile_lanes, -std::numeric_limits<double>::infinity());
+  std::vector<double> lo(m_count * tile_lanes, std::numeric_limits<double>::infinity());
+  std::vector<double> at(m_count * tile_lanes, 0.0);
   // Trajectories go through in blocks of `block` tiles, transposed once into xt (tile t of the
   // block at t·d·8, lanes innermost); each sample then runs over the block with its extremes in
   // registers.
   constexpr Eigen::Index block = 64;
-  std::vector<double> xt(static_cast<std::size_t>(block * d * information_lanes));
+  std::vector<double> xt(static_cast<std::size_t>(block * d * tile_lanes));
   mask nan{};
-  for (Eigen::Index b0 = 0; b0 < n; b0 += block * information_lanes) {
-    const Eigen::Index tiles = std::min<Eigen::Index>(block, (n - b0 + information_lanes - 1) / information_lanes);
+  for (Eigen::Index b0 = 0; b0 < n; b0 += block * tile_lanes) {
+    const Eigen::Index tiles = std::min<Eigen::Index>(block, (n - b0 + tile_lanes - 1) / tile_lanes);
+    // Lanes past the last trajectory repeat it: the same rewards, so no extreme changes, and on
+    // a tie the real trajectory's lower index wins.
     for (Eigen::Index t = 0; t < tiles; ++t)
-      for (Eigen::Index i = 0; i < d; ++i)
-        for (int l = 0; l < information_lanes; ++l) {
-          const Eigen::Index j = b0 + t * information_lanes + l;
-          // Lanes past the last trajectory repeat it: the same rewards, so no extreme changes,
-          // and on a tie the real trajectory's lower index wins.
-          xt[static_cast<std::size_t>((t * d + i) * information_lanes + l)] = phi[std::min(j, n - 1) * d + i];
-        }
+      load_tile(d, phi, n, b0 + t * tile_lanes, xt.data() + t * d * tile_lanes,
+                [&](Eigen::Index i) { return phi[(n - 1) * d + i]; });
     for (std::size_t m = 0; m < m_count; ++m) {
       const double* wm = w + static_cast<Eigen::Index>(m) * d;
-      const std::size_t k = m * information_lanes;
+      const std::size_t k = m * tile_lanes;
       V h[packets], a[packets], b[packets];
       std::memcpy(h, hi.data() + k, sizeof h);
       std::memcpy(a, at.data() + k, sizeof a);
       std::memcpy(b, lo.data() + k, sizeof b);
       for (Eigen::Index t = 0; t < tiles; ++t) {
-        const double* x = xt.data() + t * d * information_lanes;
-        const Eigen::Index j0 = b0 + t * information_lanes;
+        const double* x = xt.data() + t * d * tile_lanes;
+        const Eigen::Index j0 = b0 + t * tile_lanes;
+        V rs[packets];
+        tile_margins<V, Dim>(d, wm, x, rs);
         for (int p = 0; p < packets; ++p) {
-          V r = zero;
-          for (Eigen::Index i = 0; i < d; ++i) {
-            V xi;
-            std::memcpy(&xi, x + i * information_lanes + p * width, sizeof(V));
-            r += wm[i] * xi;
-          }
+          const V r = rs[p];
           nan |= r != r;
           const mask up = r > h[p];
           h[p] = up ? r : h[p];
@@ -93,15 +85,14 @@ template <class V, int Dim>
       std::memcpy(lo.data() + k, b, sizeof b);
     }
   }
-  bool any_nan = false;
-  for (int l = 0; l < width; ++l) any_nan |= nan[l] != 0;
+  const bool any_nan = any_lane(nan);
   out.resize(m_count);
   for (std::size_t m = 0; m < m_count; ++m) {
-    const double* h = hi.data() + m * information_lanes;
-    const double* a = at.data() + m * information_lanes;
-    const double* b = lo.data() + m * information_lanes;
+    const double* h = hi.data() + m * tile_lanes;
+    const double* a = at.data() + m * tile_lanes;
+    const double* b = lo.data() + m * tile_lanes;
     reward_extreme e{-std::numeric_limits<double>::infinity(), 0, std::numeric_limits<double>::infinity(), any_nan};
-    for (int l = 0; l < information_lanes; ++l) {
+    for (int l = 0; l < tile_lanes; ++l) {
       const auto index = static_cast<Eigen::Index>(a[l]);
       if (h[l] > e.top || (h[l] == e.top && index < e.best)) {
         e.top = h[l];
@@ -117,28 +108,27 @@ template <class V, int Dim>
 /// compile time).
 inline void reward_extremes_portable(Eigen::Index d, Eigen::Index samples, const double* w, const double* phi,
                                      Eigen::Index n, std::vector<reward_extreme>& out) {
-  if (d == 4) reward_extremes_tiles<information_packet, 4>(d, samples, w, phi, n, out);
-  else reward_extremes_tiles<information_packet, 0>(d, samples, w, phi, n, out);
+  if (d == 4) reward_extremes_tiles<tile_packet, 4>(d, samples, w, phi, n, out);
+  else reward_extremes_tiles<tile_packet, 0>(d, samples, w, phi, n, out);
 }
 
-#ifdef DPB_INFORMATION_AVX2_DISPATCH
-#define DPB_REWARD_AVX2_DISPATCH 1
+#ifdef DPB_TILE_AVX2_DISPATCH
 /// `reward_extremes_portable` on 256-bit registers, for a build without AVX2 running on a
 /// processor with it: the same operations per lane, so the same extremes.
 __attribute__((target("avx2"))) inline void reward_extremes_avx2(Eigen::Index d, Eigen::Index samples,
                                                                  const double* w, const double* phi, Eigen::Index n,
                                                                  std::vector<reward_extreme>& out) {
-  if (d == 4) reward_extremes_tiles<information_packet_avx2, 4>(d, samples, w, phi, n, out);
-  else reward_extremes_tiles<information_packet_avx2, 0>(d, samples, w, phi, n, out);
+  if (d == 4) reward_extremes_tiles<tile_packet_avx2, 4>(d, samples, w, phi, n, out);
+  else reward_extremes_tiles<tile_packet_avx2, 0>(d, samples, w, phi, n, out);
 }
 #endif
 
 /// The extremes of every sample's rewards: the portable kernel, or its AVX2 twin when the build
-/// lacks AVX2 and the processor has it (`information_uses_avx2()` says which).
+/// lacks AVX2 and the processor has it (`tiles_use_avx2()` says which).
 inline void reward_extremes(Eigen::Index d, Eigen::Index samples, const double* w, const double* phi, Eigen::Index n,
                             std::vector<reward_extreme>& out) {
-#ifdef DPB_REWARD_AVX2_DISPATCH
-  if (information_uses_avx2()) return reward_extremes_avx2(d, samples, w, phi, n, out);
+#ifdef DPB_TILE_AVX2_DISPATCH
+  if (tiles_use_avx2()) return reward_extremes_avx2(d, samples, w, phi, n, out);
 #endif
   reward_extremes_portable(d, samples, w, phi, n, out);
 }
