@@ -8,10 +8,15 @@ function(dpb_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE dpb::dpb dpb_warnings Catch2::Catch2WithMain ${ARG_LIBRARIES})
+  # catch_discover_tests hands PROPERTIES through two more rounds of list expansion (a -D option,
+  # then CatchAddTests.cmake) as one flat list, where a second label would become a property name
+  # of its own and be lost. Escaping each separator once per round (\\\\\\\\; here reaches the
+  # generated test file as one bracketed "env;slow") keeps every label in LABELS.
+  string(REPLACE ";" "\\\\\\\\;" labels "${ARG_LABELS}")
   if(DPB_SANITIZE)
-    catch_discover_tests(${name} TEST_PREFIX "${name}:" TEST_SPEC "~[long]" PROPERTIES LABELS "${ARG_LABELS}")
+    catch_discover_tests(${name} TEST_PREFIX "${name}:" TEST_SPEC "~[long]" PROPERTIES LABELS "${labels}")
   else()
-    catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS "${ARG_LABELS}")
+    catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS "${labels}")
   endif()
 endfunction()
 
