@@ -5,6 +5,8 @@ dpb_add_test(dpb_env_driver_tests SOURCES driver_test.cpp trajectory_store_test.
 
 if(TARGET dpb::tosser)
   dpb_add_test(dpb_env_tosser_tests SOURCES tosser_test.cpp tosser_published_test.cpp LIBRARIES dpb::tosser LABELS env)
+  # Re-used mjData against plain rollouts over thousands of trajectories: seconds, hence `slow`.
+  dpb_add_test(dpb_env_tosser_identity_tests SOURCES tosser_identity_test.cpp LIBRARIES dpb::tosser LABELS env slow)
 endif()
 
 if(TARGET dpb::avoiding)

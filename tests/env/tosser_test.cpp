@@ -382,3 +382,32 @@ TEST_CASE("tosser: trajectory sets are the same for any thread count", "[env][to
   CHECK((here.array() == from_thread.array()).all());
   CHECK((here.array() == one.col(3).array()).all());
 }
+
+TEST_CASE("tosser: a rollout after a failed one or between another model's equals a plain one", "[env][tosser]") {
+  // A failed rollout leaves its mjData with warnings raised and a state MuJoCo reset mid-run;
+  // nothing of it may reach the next rollout, whether that runs on a new mjData or on one re-used
+  // through mj_resetData. Each result is compared bit for bit with dpb_test::plain_rollout, which
+  // makes a new mjData.
+  const auto dir = std::filesystem::temp_directory_path() / "dpb_tosser_reuse";
+  const scoped_cwd cwd(dir);
+  const tosser unstable = tosser::from_string(edited_model("gear=\"35\"", "gear=\"1e30\""), "unstable");
+  const Eigen::VectorXd initial = resting_on_paddle(0.0);
+  // Zero controls never meet the huge gear (0 · 1e30 = 0), so this rollout is stable.
+  const Eigen::VectorXd still = Eigen::VectorXd::Zero(4);
+  const Eigen::VectorXd toss = vec({1.0, 0.0, 1.0, 0.0});
+  CHECK_THROWS_AS(unstable.rollout(initial, toss), dpb::numerical_error);
+  CHECK(dpb_test::same_bits(unstable.rollout(initial, still), dpb_test::plain_rollout(unstable, initial, still)));
+  CHECK_THROWS_AS(unstable.rollout(initial, toss), dpb::numerical_error);
+
+  // Two models and a copy of one, interleaved.
+  const tosser env;
+  const tosser copy = env;
+  const tosser published = tosser::published();
+  const std::uint64_t seed = set_seed();
+  for (Eigen::Index i = 0; i < 6; ++i) {
+    const tosser& e = i % 3 == 0 ? env : i % 3 == 1 ? published : copy;
+    const auto t = e.trajectory(dpb::env::item_seed(seed, i));
+    INFO("item " << i);
+    CHECK(dpb_test::same_bits(t.rollout, dpb_test::plain_rollout(e, t.initial_positions, t.controls)));
+  }
+}
