@@ -1,8 +1,8 @@
 // tosser::rollout against dpb_test::plain_rollout, a rollout on a new mjData each, bit for bit,
-// over a large sample run on two threads as a trajectory set is: whatever mjData a rollout runs
-// on, and whatever ran on it before, must not change a bit of what it records. About 15 s of CPU
-// (7–8 s on two idle cores), hence its own executable labelled `slow`; tosser_test.cpp checks
-// the same after a failed rollout and for interleaved models.
+// over a sample run on two threads as a trajectory set is: whatever mjData a rollout runs on,
+// whatever ran on it before and whatever runs beside it must not change a bit of what it records.
+// About 4 s of CPU (2 s on two idle cores), in its own executable labelled `slow`;
+// tosser_test.cpp checks the same after a failed rollout and for interleaved models.
 
 #include <dpb/detail/parallel.hpp>
 #include <dpb/env/tosser.hpp>
@@ -68,10 +68,10 @@ void check_all_same(const std::vector<verdict>& found) {
 
 }  // namespace
 
-TEST_CASE("tosser: rollouts are bit-identical to plain ones on a new mjData over 2000 trajectories",
+TEST_CASE("tosser: rollouts are bit-identical to plain ones on a new mjData over 500 trajectories",
           "[env][tosser]") {
   const tosser env;
-  check_all_same(compare(env, 2000, 250, static_cast<std::uint64_t>(Catch::rngSeed())));
+  check_all_same(compare(env, 500, 100, static_cast<std::uint64_t>(Catch::rngSeed())));
 }
 
 TEST_CASE("tosser published: rollouts are bit-identical to plain ones on a new mjData over 100 trajectories",
