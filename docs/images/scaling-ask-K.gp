@@ -1,0 +1,18 @@
+set terminal pngcairo enhanced size 1000,656 font 'Sans,10'
+set output 'scaling-ask-K.png'
+set title "dpb ask(10) against the number of candidates K (d = 4)" noenhanced
+set datafile missing '?'
+set logscale x 10
+set logscale y 10
+set format y '10^{%L}'
+set format x '10^{%L}'
+set xlabel "K (candidates), d = 4" noenhanced
+set ylabel "CPU seconds per ask(10)" noenhanced
+set grid xtics ytics mytics
+set key below left Left reverse maxcols 2 noenhanced
+set autoscale xfix
+set offsets graph 0.04, graph 0.04, 0, 0
+plot 'scaling-ask-K.dat' using 1:2 with linespoints lw 2 pt 7 ps 1 lc rgb '#9400d3' title "dpb ask(10)", \
+     'scaling-ask-K.dat' using 1:3 with linespoints lw 1.5 dt 4 pt 5 ps 0.9 lc rgb '#009e73' title "NumPy reference (fastest of 3 forms)", \
+     'scaling-ask-K.dat' using 1:4 with linespoints lw 1.5 dt 2 pt 6 ps 0.8 lc rgb '#56b4e9' title "memory floor: one pass over the d×K candidates", \
+     'scaling-ask-K.dat' using 1:5 with linespoints lw 1.5 dt 2 pt 6 ps 0.8 lc rgb '#e69f00' title "arithmetic floor: K·d(d+5)/2 multiply–adds at the measured rate"
