@@ -45,8 +45,10 @@ namespace dpb {
 /// y_i = +1 for label 1 (A preferred, ψ_i = X_i = Φ_A − Φ_B) and −1 for label 0, and ω_i the
 /// `Discount` weight of answer i's age (0 = newest; all 1 for `no_discount`, the published
 /// baselines; `geometric_discount{0.99}` gives the baselines DPB's memory). The answers are kept as
-/// one d×n matrix with y folded in, so the log-likelihood at a proposal is one matrix–vector
-/// product and one vectorised sum.
+/// one d×n matrix with y folded in. For unweighted answers of the two published likelihoods the
+/// log-likelihood at a proposal is one pass of a packet kernel over them, laid out in tiles once
+/// per update (detail/likelihood_kernel.hpp); otherwise one matrix–vector product and the
+/// likelihood's own sums.
 ///
 /// Policies: `Acquisition` (scores, `acquisition_function` for `Pool`), `Batch` (`batch_rule`),
 /// `Sampler` (`posterior_sampler`), `Likelihood` (`preference_likelihood`), `Pool`
