@@ -258,13 +258,14 @@ TEST_CASE("information kernel: the packet e^{-a} is within 2 ulp of std::exp", "
   CHECK(std::isnan(e));
 }
 
-TEST_CASE("information kernel: the AVX2 twin's scores are bit-identical to the portable kernel's",
-          "[baselines][acquisition][dispatch]") {
 #ifdef DPB_TILE_AVX2_DISPATCH
-  if (!dpb::detail::tiles_use_avx2()) {
-    WARN("this processor has no AVX2: only the portable kernel runs here");
-    return;
-  }
+namespace {
+
+/// Runs a candidate-scoring kernel's portable form and its AVX2 twin (both (d, M, w, x, K,
+/// score)) on random problems, margins beyond the exp cutoff and a zero candidate included, and
+/// checks that the scores agree bit for bit.
+template <class Portable, class Avx2>
+void check_twin_scores(Portable&& portable_scores, Avx2&& avx2_scores) {
   std::mt19937_64 rng{Catch::rngSeed()};
   std::normal_distribution<double> normal;
   for (const auto& [d, k, m] : {std::tuple{4, 203, 100}, std::tuple{1, 9, 1}, std::tuple{7, 64, 1300}}) {
@@ -275,12 +276,25 @@ TEST_CASE("information kernel: the AVX2 twin's scores are bit-identical to the p
     w.col(0).setConstant(1.0 / std::sqrt(double(d)));
     x.col(1).setZero();
     Eigen::VectorXd portable(k), avx2(k);
-    dpb::detail::information_scores_portable(d, m, w.data(), x.data(), k, portable.data());
-    dpb::detail::information_scores_avx2(d, m, w.data(), x.data(), k, avx2.data());
+    portable_scores(d, m, w.data(), x.data(), k, portable.data());
+    avx2_scores(d, m, w.data(), x.data(), k, avx2.data());
     CAPTURE(d, k, m);
     CHECK(std::memcmp(portable.data(), avx2.data(), sizeof(double) * std::size_t(k)) == 0);
     CHECK((portable.array() == avx2.array()).all());
   }
+}
+
+}  // namespace
+#endif
+
+TEST_CASE("information kernel: the AVX2 twin's scores are bit-identical to the portable kernel's",
+          "[baselines][acquisition][dispatch]") {
+#ifdef DPB_TILE_AVX2_DISPATCH
+  if (!dpb::detail::tiles_use_avx2()) {
+    WARN("this processor has no AVX2: only the portable kernel runs here");
+    return;
+  }
+  check_twin_scores(dpb::detail::information_scores_portable, dpb::detail::information_scores_avx2);
 #else
   SUCCEED("this build has no run-time AVX2 dispatch (it has AVX2 or is not x86-64 GCC/Clang)");
 #endif
@@ -293,22 +307,7 @@ TEST_CASE("volume kernel: the AVX2 twin's scores are bit-identical to the portab
     WARN("this processor has no AVX2: only the portable kernel runs here");
     return;
   }
-  std::mt19937_64 rng{Catch::rngSeed()};
-  std::normal_distribution<double> normal;
-  for (const auto& [d, k, m] : {std::tuple{4, 203, 100}, std::tuple{1, 9, 1}, std::tuple{7, 64, 1300}}) {
-    Eigen::MatrixXd x(d, k), w(d, m);
-    for (auto& v : x.reshaped()) v = 3.0 * normal(rng);
-    for (auto& v : w.reshaped()) v = normal(rng);
-    x.col(0).setConstant(1000.0);  // under sample 0 = (1, …, 1)/√d a margin of 1000√d, beyond the exp cutoff
-    w.col(0).setConstant(1.0 / std::sqrt(double(d)));
-    x.col(1).setZero();
-    Eigen::VectorXd portable(k), avx2(k);
-    dpb::detail::volume_scores_portable(d, m, w.data(), x.data(), k, portable.data());
-    dpb::detail::volume_scores_avx2(d, m, w.data(), x.data(), k, avx2.data());
-    CAPTURE(d, k, m);
-    CHECK(std::memcmp(portable.data(), avx2.data(), sizeof(double) * std::size_t(k)) == 0);
-    CHECK((portable.array() == avx2.array()).all());
-  }
+  check_twin_scores(dpb::detail::volume_scores_portable, dpb::detail::volume_scores_avx2);
 #else
   SUCCEED("this build has no run-time AVX2 dispatch (it has AVX2 or is not x86-64 GCC/Clang)");
 #endif

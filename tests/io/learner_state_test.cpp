@@ -9,7 +9,6 @@
 #include <cstdlib>
 #include <sstream>
 #include <string>
-#include <string_view>
 
 namespace {
 
@@ -126,10 +125,10 @@ TEST_CASE("save/load: the bandit refuses a design matrix that is not positive de
 
 namespace {
 
-/// The state with every finite density of its `log_density` field ("M v1 v2 …" in hexadecimal
-/// floating point) moved by `relative` of itself, re-signed. A sample that its scaling to unit
-/// norm left a rounding outside the ball has density −∞; that one stays.
-std::string moved_densities(const std::string& state, double relative) {
+/// The state with each entry of its `log_density` field ("M v1 v2 …" in hexadecimal floating
+/// point) replaced by `replace(j, token)`, re-signed.
+template <class Replace>
+std::string with_densities(const std::string& state, Replace&& replace) {
   const std::string key = "\nlog_density ";
   const auto begin = state.find(key) + key.size(), end = state.find('\n', begin);
   std::istringstream in(state.substr(begin, end - begin));
@@ -139,17 +138,22 @@ std::string moved_densities(const std::string& state, double relative) {
   for (std::size_t j = 0; j < m; ++j) {
     std::string token;
     in >> token;
-    const double v = std::strtod(token.c_str(), nullptr);
-    char buffer[64];
-    std::snprintf(buffer, sizeof buffer, " %a", v + relative * std::abs(v));
-    if (std::isfinite(v)) {
-      value.append(buffer);
-    } else {
-      value += ' ';
-      value.append(token);
-    }
+    value += ' ';
+    value.append(replace(j, token));
   }
   return dpb_test::with_field(state, "log_density", value);
+}
+
+/// The state with every finite density moved by `relative` of itself. A sample that its scaling
+/// to unit norm left a rounding outside the ball has density −∞; that one stays.
+std::string moved_densities(const std::string& state, double relative) {
+  return with_densities(state, [&](std::size_t, const std::string& token) {
+    const double v = std::strtod(token.c_str(), nullptr);
+    if (!std::isfinite(v)) return token;
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, "%a", v + relative * std::abs(v));
+    return std::string(buffer);
+  });
 }
 
 }  // namespace
@@ -186,20 +190,11 @@ TEMPLATE_TEST_CASE("save/load: a Bayesian learner's log densities load within th
   Eigen::Index finite = 0;
   while (!std::isfinite(density(finite))) ++finite;
   for (const char* infinity : {"-inf", "inf"}) {
-    const std::string key = "\nlog_density ";
-    const auto begin = state.find(key) + key.size(), end = state.find('\n', begin);
-    std::istringstream in(state.substr(begin, end - begin));
-    std::size_t m = 0;
-    in >> m;
-    std::string value = std::to_string(m);
-    for (std::size_t j = 0; j < m; ++j) {
-      std::string token;
-      in >> token;
-      value += ' ';
-      value.append(Eigen::Index(j) == finite ? std::string_view(infinity) : std::string_view(token));
-    }
+    const std::string infinite_state = with_densities(state, [&](std::size_t j, const std::string& token) {
+      return Eigen::Index(j) == finite ? std::string(infinity) : token;
+    });
     CAPTURE(infinity);
-    CHECK_THROWS_AS(load_text(far, dpb_test::with_field(state, "log_density", value)), dpb::format_error);
+    CHECK_THROWS_AS(load_text(far, infinite_state), dpb::format_error);
     CHECK(saved(far) == before);
   }
 }
