@@ -4,6 +4,8 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cstring>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <sstream>
@@ -385,4 +387,73 @@ TEST_CASE("bandit: with exact_answers at the horizon theta_hat is eq. (5) over t
   const auto full = dpb::discounted_mle<dpb::logistic_link>({}, 1.0, 1.0).solve(h.queries(), h.labels(), w,
                                                                                 Eigen::VectorXd::Zero(4));
   CHECK((bandit.theta_hat() - full.theta).norm() <= 1e-10);
+}
+
+TEST_CASE("bandit: the AVX2 twin of eq. (4)'s tile kernel gives the portable kernel's bits", "[core][bandit][dispatch]") {
+#ifdef DPB_UCB_AVX2_DISPATCH
+  if (!dpb::detail::ucb_use_avx2()) {
+    WARN("this processor has no AVX2: only the portable kernel runs here");
+    return;
+  }
+  std::mt19937_64 rng{Catch::rngSeed()};
+  std::normal_distribution<double> normal;
+  // d = 4 (transposed in registers), a generic d, one fixed at compile time; zero candidates
+  // (a padded tile) and a negative first coordinate of θ, whose product with 0 is −0.
+  for (const Eigen::Index d : {4, 11, 3}) {
+    constexpr Eigen::Index tiles = 37;
+    Eigen::MatrixXd x(d, tiles * dpb::detail::ucb_lanes);
+    for (auto& v : x.reshaped()) v = 2.0 * normal(rng);
+    x.rightCols(5).setZero();
+    Eigen::MatrixXd a = Eigen::MatrixXd::NullaryExpr(d, d, [&] { return normal(rng); });
+    const Eigen::LLT<Eigen::MatrixXd> llt(a * a.transpose() + Eigen::MatrixXd::Identity(d, d));
+    const Eigen::MatrixXd l = llt.matrixL();
+    std::vector<double> lower, inv_diag;
+    for (Eigen::Index i = 0; i < d; ++i) {
+      inv_diag.push_back(1.0 / l(i, i));
+      for (Eigen::Index k = 0; k < i; ++k) lower.push_back(l(i, k));
+    }
+    Eigen::VectorXd theta = random_unit(rng, d);
+    theta(0) = -std::abs(theta(0));
+    // τ = −∞ makes every tile contend, so every lane's e and q is recorded; then a τ that
+    // passes over most tiles, recording which.
+    for (const double start_tau : {-std::numeric_limits<double>::infinity(), 2.5}) {
+      auto run = [&](auto&& scan) {
+        std::vector<double> seen;
+        double tau = start_tau;
+        const double guard = scan(x.data(), tau, [&](Eigen::Index t, const double* e, const double* q) {
+          seen.push_back(double(t));
+          seen.insert(seen.end(), e, e + dpb::detail::ucb_lanes);
+          seen.insert(seen.end(), q, q + dpb::detail::ucb_lanes);
+          return tau;
+        });
+        seen.push_back(guard);  // last
+        return seen;
+      };
+      const auto each = [&](auto dim) {
+        constexpr int Dim = decltype(dim)::value;
+        const auto portable = run([&](const double* p, double& tau, auto&& contend) {
+          return dpb::detail::ucb_scan_portable<Dim>(d, p, tiles, lower.data(), inv_diag.data(), theta.data(), 0.7,
+                                                     tau, contend);
+        });
+        const auto avx2 = run([&](const double* p, double& tau, auto&& contend) {
+          return dpb::detail::ucb_scan_avx2<Dim>(d, p, tiles, lower.data(), inv_diag.data(), theta.data(), 0.7, tau,
+                                                 contend);
+        });
+        CAPTURE(d, Dim, start_tau, portable.size());
+        REQUIRE(portable.size() == avx2.size());
+        REQUIRE(portable.size() > 1);
+        // every contending tile's index, e and q bit for bit; the guard Σ (e + q) only tells
+        // finite from not, and its eight lanes are summed in another order
+        CHECK(std::memcmp(portable.data(), avx2.data(), (portable.size() - 1) * sizeof(double)) == 0);
+        CHECK(std::isfinite(portable.back()));
+        CHECK(avx2.back() == Approx(portable.back()).epsilon(1e-12));
+      };
+      if (d == 4) each(std::integral_constant<int, 4>{});
+      if (d == 3) each(std::integral_constant<int, 3>{});
+      each(std::integral_constant<int, 0>{});
+    }
+  }
+#else
+  SUCCEED("this build has no run-time AVX2 dispatch (it has AVX2 or is not x86-64 GCC/Clang)");
+#endif
 }

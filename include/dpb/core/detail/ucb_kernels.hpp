@@ -6,6 +6,9 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX2__)
+#include <immintrin.h>
+#endif
 #include <memory>
 #include <vector>
 
@@ -33,9 +36,13 @@ double ucb_scan_portable(Eigen::Index d, const double* x, Eigen::Index tiles, co
   lanes guard = lanes::Zero();
   alignas(64) double e_out[ucb_lanes], q_out[ucb_lanes];
   for (Eigen::Index t = 0; t < tiles; ++t, x += ucb_lanes * d) {
-    lanes e = lanes::Zero(), q = lanes::Zero();
+    // coordinate 0 first: the sums start at their first terms, not at zero
+    const lanes x0 = Eigen::Map<const lanes, 0, stride>(x, ucb_lanes, 1, stride(d));
+    lanes e = theta[0] * x0;
+    y.col(0) = x0 * inv_diag[0];
+    lanes q = y.col(0).square();
     const double* li = lower;
-    for (Eigen::Index i = 0; i < d; li += i, ++i) {
+    for (Eigen::Index i = 1; i < d; li += i, ++i) {
       lanes acc = Eigen::Map<const lanes, 0, stride>(x + i, ucb_lanes, 1, stride(d));
       e += theta[i] * acc;
       for (Eigen::Index k = 0; k < i; ++k) acc -= li[k] * y.col(k);
@@ -58,6 +65,29 @@ double ucb_scan_portable(Eigen::Index d, const double* x, Eigen::Index tiles, co
 /// Four doubles in one AVX register (GCC/Clang vector extension).
 typedef double ucb_v4 __attribute__((vector_size(32)));
 
+/// Coordinate i of the four four-dimensional candidates stored one after another at x, in
+/// rows[i]: the 4×4 block transposed in registers.
+__attribute__((target("avx2"), always_inline)) inline void ucb_transpose4_avx2(const double* x, ucb_v4* rows) {
+  const __m256d c0 = _mm256_loadu_pd(x), c1 = _mm256_loadu_pd(x + 4), c2 = _mm256_loadu_pd(x + 8),
+                c3 = _mm256_loadu_pd(x + 12);
+  const __m256d lo01 = _mm256_unpacklo_pd(c0, c1), hi01 = _mm256_unpackhi_pd(c0, c1);  // x0 x0 x2 x2, x1 x1 x3 x3
+  const __m256d lo23 = _mm256_unpacklo_pd(c2, c3), hi23 = _mm256_unpackhi_pd(c2, c3);
+  rows[0] = _mm256_permute2f128_pd(lo01, lo23, 0x20);
+  rows[1] = _mm256_permute2f128_pd(hi01, hi23, 0x20);
+  rows[2] = _mm256_permute2f128_pd(lo01, lo23, 0x31);
+  rows[3] = _mm256_permute2f128_pd(hi01, hi23, 0x31);
+}
+
+/// Coordinate i of the tile's lanes first … first + 3: from the transposed rows for d = 4, else
+/// gathered with stride d.
+template <int Dim>
+__attribute__((target("avx2"), always_inline)) inline ucb_v4 ucb_coordinate_avx2(const double* x, Eigen::Index d,
+                                                                                  const ucb_v4* rows, Eigen::Index i,
+                                                                                  Eigen::Index first) {
+  if constexpr (Dim == 4) return rows[first + i];
+  else return ucb_v4{x[first * d + i], x[(first + 1) * d + i], x[(first + 2) * d + i], x[(first + 3) * d + i]};
+}
+
 /// `ucb_scan_portable` for a build without AVX2 running on a processor with it: the same
 /// operations in the same order on 256-bit registers (no fused multiply-add, so the results are
 /// bit-identical to the portable kernel's), selected at run time by `ucb_scan`.
@@ -73,13 +103,24 @@ __attribute__((target("avx2"))) double ucb_scan_avx2(Eigen::Index d, const doubl
   std::size_t space = scratch.size() * sizeof(double);
   ucb_v4* y = Dim > 0 ? fixed : static_cast<ucb_v4*>(std::align(32, std::size_t(8 * d) * sizeof(double), raw, space));
   ucb_v4 guard0 = {}, guard1 = {};
+  const __m256d sign = _mm256_set1_pd(-0.0), zero = _mm256_setzero_pd();
   alignas(64) double e_out[ucb_lanes], q_out[ucb_lanes];
   for (Eigen::Index t = 0; t < tiles; ++t, x += ucb_lanes * d) {
-    ucb_v4 e0 = {}, e1 = {}, q0 = {}, q1 = {};
+    ucb_v4 rows[Dim == 4 ? 8 : 1];  // d = 4: coordinate i of lanes 0–3 in rows[i], of lanes 4–7 in rows[4 + i]
+    if constexpr (Dim == 4) {
+      ucb_transpose4_avx2(x, rows);
+      ucb_transpose4_avx2(x + 16, rows + 4);
+    }
+    // coordinate 0 first: the sums start at their first terms, as in the portable kernel
+    ucb_v4 a0 = ucb_coordinate_avx2<Dim>(x, d, rows, 0, 0), a1 = ucb_coordinate_avx2<Dim>(x, d, rows, 0, 4);
+    ucb_v4 e0 = theta[0] * a0, e1 = theta[0] * a1;
+    y[0] = a0 * inv_diag[0];
+    y[1] = a1 * inv_diag[0];
+    ucb_v4 q0 = y[0] * y[0], q1 = y[1] * y[1];
     const double* li = lower;
-    for (Eigen::Index i = 0; i < d; li += i, ++i) {
-      ucb_v4 a0 = {x[i], x[d + i], x[2 * d + i], x[3 * d + i]};
-      ucb_v4 a1 = {x[4 * d + i], x[5 * d + i], x[6 * d + i], x[7 * d + i]};
+    for (Eigen::Index i = 1; i < d; li += i, ++i) {
+      a0 = ucb_coordinate_avx2<Dim>(x, d, rows, i, 0);
+      a1 = ucb_coordinate_avx2<Dim>(x, d, rows, i, 4);
       e0 += theta[i] * a0;
       e1 += theta[i] * a1;
       for (Eigen::Index k = 0; k < i; ++k) {
@@ -95,10 +136,11 @@ __attribute__((target("avx2"))) double ucb_scan_avx2(Eigen::Index d, const doubl
     }
     guard0 += e0 + q0;
     guard1 += e1 + q1;
-    const ucb_v4 r0 = tau - (e0 < 0 ? -e0 : e0), r1 = tau - (e1 < 0 ? -e1 : e1);
-    const ucb_v4 m0 = alpha2 * q0 - r0 * (r0 < 0 ? -r0 : r0), m1 = alpha2 * q1 - r1 * (r1 < 0 ? -r1 : r1);
-    const auto below = (m0 < 0) & (m1 < 0);
-    if (below[0] && below[1] && below[2] && below[3]) continue;
+    // |v| by clearing the sign bit, as the portable kernel's abs(); the test reads the sign of m only
+    const ucb_v4 r0 = tau - _mm256_andnot_pd(sign, e0), r1 = tau - _mm256_andnot_pd(sign, e1);
+    const ucb_v4 m0 = alpha2 * q0 - r0 * _mm256_andnot_pd(sign, r0), m1 = alpha2 * q1 - r1 * _mm256_andnot_pd(sign, r1);
+    if (_mm256_movemask_pd(_mm256_and_pd(_mm256_cmp_pd(m0, zero, _CMP_LT_OQ), _mm256_cmp_pd(m1, zero, _CMP_LT_OQ))) == 0xF)
+      continue;
     for (int l = 0; l < 4; ++l) {
       e_out[l] = e0[l];
       e_out[l + 4] = e1[l];
@@ -113,13 +155,22 @@ __attribute__((target("avx2"))) double ucb_scan_avx2(Eigen::Index d, const doubl
 }
 #endif
 
+/// Whether `ucb_scan` takes the AVX2 twin: the build lacks AVX2 and the processor has it.
+inline bool ucb_use_avx2() {
+#ifdef DPB_UCB_AVX2_DISPATCH
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  return avx2;
+#else
+  return false;
+#endif
+}
+
 /// `ucb_scan_portable`, or its AVX2 twin when the build lacks AVX2 and the processor has it.
 template <int Dim, class Contend>
 double ucb_scan(Eigen::Index d, const double* x, Eigen::Index tiles, const double* lower, const double* inv_diag,
                 const double* theta, double alpha2, double& tau, Contend&& contend) {
 #ifdef DPB_UCB_AVX2_DISPATCH
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  if (avx2) return ucb_scan_avx2<Dim>(d, x, tiles, lower, inv_diag, theta, alpha2, tau, contend);
+  if (ucb_use_avx2()) return ucb_scan_avx2<Dim>(d, x, tiles, lower, inv_diag, theta, alpha2, tau, contend);
 #endif
   return ucb_scan_portable<Dim>(d, x, tiles, lower, inv_diag, theta, alpha2, tau, contend);
 }
