@@ -258,7 +258,7 @@ TEST_CASE("information kernel: the packet e^{-a} is within 2 ulp of std::exp", "
   CHECK(std::isnan(e));
 }
 
-#ifdef DPB_TILE_AVX2_DISPATCH
+#ifdef DPB_AVX2_DISPATCH
 namespace {
 
 /// Runs a candidate-scoring kernel's portable form and its AVX2 twin (both (d, M, w, x, K,
@@ -289,8 +289,8 @@ void check_twin_scores(Portable&& portable_scores, Avx2&& avx2_scores) {
 
 TEST_CASE("information kernel: the AVX2 twin's scores are bit-identical to the portable kernel's",
           "[baselines][acquisition][dispatch]") {
-#ifdef DPB_TILE_AVX2_DISPATCH
-  if (!dpb::detail::tiles_use_avx2()) {
+#ifdef DPB_AVX2_DISPATCH
+  if (!dpb::detail::use_avx2()) {
     WARN("this processor has no AVX2: only the portable kernel runs here");
     return;
   }
@@ -302,8 +302,8 @@ TEST_CASE("information kernel: the AVX2 twin's scores are bit-identical to the p
 
 TEST_CASE("volume kernel: the AVX2 twin's scores are bit-identical to the portable kernel's",
           "[baselines][acquisition][dispatch]") {
-#ifdef DPB_TILE_AVX2_DISPATCH
-  if (!dpb::detail::tiles_use_avx2()) {
+#ifdef DPB_AVX2_DISPATCH
+  if (!dpb::detail::use_avx2()) {
     WARN("this processor has no AVX2: only the portable kernel runs here");
     return;
   }
@@ -387,8 +387,8 @@ TEST_CASE("reward extremes: each sample's best (lowest index on ties) and worst 
 
 TEST_CASE("reward extremes: the AVX2 twin finds the same extremes as the portable kernel",
           "[baselines][acquisition][dispatch]") {
-#ifdef DPB_TILE_AVX2_DISPATCH
-  if (!dpb::detail::tiles_use_avx2()) {
+#ifdef DPB_AVX2_DISPATCH
+  if (!dpb::detail::use_avx2()) {
     WARN("this processor has no AVX2: only the portable kernel runs here");
     return;
   }

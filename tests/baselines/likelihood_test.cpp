@@ -115,8 +115,8 @@ TEST_CASE("likelihood kernel: a NaN answer gives a NaN sum", "[baselines][likeli
 
 TEST_CASE("likelihood kernel: the AVX2 twin's sums are bit-identical to the portable kernel's",
           "[baselines][likelihood][dispatch]") {
-#ifdef DPB_TILE_AVX2_DISPATCH
-  if (!dpb::detail::tiles_use_avx2()) {
+#ifdef DPB_AVX2_DISPATCH
+  if (!dpb::detail::use_avx2()) {
     WARN("this processor has no AVX2: only the portable kernel runs here");
     return;
   }

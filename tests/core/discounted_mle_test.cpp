@@ -3,7 +3,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstring>
 #include <random>
+#include <vector>
 
 namespace {
 
@@ -86,4 +88,48 @@ TEST_CASE("eq. (5) estimator: probit link, warm start gives the same solution", 
   const auto warm = mle.solve(p.x, p.r, p.w, cold.theta + Eigen::VectorXd::Constant(4, 0.05));
   CHECK(mle.gradient(p.x, p.r, p.w, cold.theta, cold.multiplier).norm() <= 1e-9);
   CHECK((cold.theta - warm.theta).norm() <= 1e-10);
+}
+
+TEST_CASE("eq. (5) passes: the AVX2 twins give the portable loops' bits", "[core][estimator][dispatch]") {
+#ifdef DPB_AVX2_DISPATCH
+  if (!dpb::detail::use_avx2()) {
+    WARN("this processor has no AVX2: only the portable loops run here");
+    return;
+  }
+  std::mt19937_64 rng{Catch::rngSeed()};
+  std::normal_distribution<double> normal;
+  for (const Eigen::Index n : {917, 7, 1, 0}) {  // four at a time and the rest one by one
+    Eigen::MatrixXd x(4, n);
+    for (auto& v : x.reshaped()) v = 2.0 * normal(rng);
+    if (n > 2) x.col(1).setZero();  // −0 products with the negative θ_0 below
+    Eigen::ArrayXd c(n), h(n);
+    for (auto& v : c) v = normal(rng);
+    for (auto& v : h) v = std::abs(normal(rng));
+    const double t[4] = {-0.7, 0.3, -0.1, 0.6};
+    std::vector<double> z_portable(std::size_t(n) + 1, 1.0), z_avx2(std::size_t(n) + 1, 2.0);
+    dpb::detail::margins_portable<4>(x.data(), n, t, z_portable.data());
+    dpb::detail::margins4_avx2(x.data(), n, t, z_avx2.data());
+    CAPTURE(n);
+    CHECK(std::memcmp(z_portable.data(), z_avx2.data(), std::size_t(n) * sizeof(double)) == 0);
+    CHECK(z_avx2[std::size_t(n)] == 2.0);  // nothing written past the end
+    double g_portable[4], g_avx2[4], gram_portable[16], gram_avx2[16];
+    dpb::detail::combine_gram_portable<4>(x.data(), n, c.data(), h.data(), g_portable, gram_portable);
+    dpb::detail::combine_gram4_avx2(x.data(), n, c.data(), h.data(), g_avx2, gram_avx2);
+    CHECK(std::memcmp(g_portable, g_avx2, sizeof g_portable) == 0);
+    CHECK(std::memcmp(gram_portable, gram_avx2, sizeof gram_portable) == 0);
+    // and against the formulas, to rounding
+    if (n > 0) {
+      const Eigen::Vector4d theta(t[0], t[1], t[2], t[3]);
+      for (Eigen::Index s = 0; s < n; ++s) CHECK(z_avx2[std::size_t(s)] == Approx(x.col(s).dot(theta)).margin(1e-14));
+      const Eigen::Vector4d g = x * c.matrix();
+      const Eigen::Matrix4d gram = x * h.matrix().asDiagonal() * x.transpose();
+      for (int i = 0; i < 4; ++i) {
+        CHECK(g_avx2[i] == Approx(g(i)).margin(1e-11));
+        for (int j = 0; j < 4; ++j) CHECK(gram_avx2[j * 4 + i] == Approx(gram(i, j)).margin(1e-11));
+      }
+    }
+  }
+#else
+  SUCCEED("this build has no run-time AVX2 dispatch (it has AVX2 or is not x86-64 GCC/Clang)");
+#endif
 }

@@ -4,6 +4,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
 
 // References in long double, written from the definitions (not from the code under test).
 namespace {
@@ -85,4 +87,45 @@ TEST_CASE("probit link: against Boost.Math's normal distribution", "[core][link]
     CHECK(dpb::probit_link::potential(x) > 0.0);
   }
   CHECK(dpb::probit_link::min_slope(2.0) == Approx(boost::math::pdf(normal, 2.0)));
+}
+
+TEST_CASE("logistic link: the batch mean and slope equal the scalar ones bit for bit", "[core][link][dispatch]") {
+  // Runs whichever form this processor takes (the AVX2 twin where it has AVX2): each entry must
+  // be the batch form's μ = (z ≥ 0 ? 1 : e)/(1 + e), μ̇ = e/((1 + e)(1 + e)) with e = e^{−|z|},
+  // evaluated here one entry at a time.
+  Eigen::ArrayXd z(23);
+  for (Eigen::Index s = 0; s < z.size(); ++s) z(s) = (double(s) - 11.0) * 0.37;
+  z(0) = 0.0;
+  z(1) = -0.0;
+  z(2) = 800.0;
+  z(3) = -745.0;
+  z(4) = std::numeric_limits<double>::quiet_NaN();
+  Eigen::ArrayXd mean, slope;
+  dpb::logistic_link::mean_and_slope(z, mean, slope);
+  REQUIRE(mean.size() == z.size());
+  REQUIRE(slope.size() == z.size());
+  for (Eigen::Index s = 0; s < z.size(); ++s) {
+    const double e = std::exp(-std::abs(z(s))), d = 1.0 + e;
+    const double want_mean = (z(s) >= 0.0 ? 1.0 : e) / d, want_slope = e / (d * d);
+    CAPTURE(s, z(s));
+    if (std::isnan(z(s))) {
+      CHECK(std::isnan(mean(s)));
+      CHECK(std::isnan(slope(s)));
+      continue;
+    }
+    CHECK(std::memcmp(&mean(s), &want_mean, sizeof(double)) == 0);
+    CHECK(std::memcmp(&slope(s), &want_slope, sizeof(double)) == 0);
+    CHECK(mean(s) == Approx(double(ref_mean(z(s)))).epsilon(1e-15));
+  }
+#ifdef DPB_AVX2_DISPATCH
+  if (dpb::detail::use_avx2()) {
+    Eigen::ArrayXd m2(z.size()), s2(z.size());
+    for (Eigen::Index s = 0; s < z.size(); ++s) s2(s) = std::exp(-std::abs(z(s)));
+    dpb::logistic_link::finish_avx2(z.data(), z.size(), m2.data(), s2.data());
+    const Eigen::ArrayXd e = (-z.abs()).unaryExpr([](double v) { return std::exp(v); });
+    const Eigen::ArrayXd m1 = (z >= 0.0).select(1.0, e) / (1.0 + e), s1 = e / (1.0 + e).square();
+    CHECK(std::memcmp(m1.data(), m2.data(), std::size_t(z.size()) * sizeof(double)) == 0);  // NaN in the same places
+    CHECK(std::memcmp(s1.data(), s2.data(), std::size_t(z.size()) * sizeof(double)) == 0);
+  }
+#endif
 }

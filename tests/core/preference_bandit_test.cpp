@@ -390,8 +390,8 @@ TEST_CASE("bandit: with exact_answers at the horizon theta_hat is eq. (5) over t
 }
 
 TEST_CASE("bandit: the AVX2 twin of eq. (4)'s tile kernel gives the portable kernel's bits", "[core][bandit][dispatch]") {
-#ifdef DPB_UCB_AVX2_DISPATCH
-  if (!dpb::detail::ucb_use_avx2()) {
+#ifdef DPB_AVX2_DISPATCH
+  if (!dpb::detail::use_avx2()) {
     WARN("this processor has no AVX2: only the portable kernel runs here");
     return;
   }

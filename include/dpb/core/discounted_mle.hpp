@@ -133,6 +133,8 @@ class discounted_mle {
       Eigen::VectorXd z;       // Xᵀθ
       Eigen::ArrayXd c, h;     // w_s (μ(z_s) − R_s), w_s μ̇(z_s)
       Eigen::VectorXd g;       // the gradient of eq. (5)
+      Eigen::MatrixXd gram;    // X diag(h) Xᵀ when the pass computed it (has_gram)
+      bool has_gram = false;
       double nu = 0.0;         // the KKT multiplier that fits g best (0 inside the ball)
       double residual = 0.0;   // ρ = ‖g + νθ‖
     };
@@ -301,7 +303,7 @@ class discounted_mle {
                 const aged_answer_model& aged) const {
     detail::margins(x, theta, at.z);
     derivatives(at.z, r, w, at.c, at.h);
-    detail::combine(x, at.c, at.g);
+    at.has_gram = detail::combine_and_gram(x, at.c, at.h, at.g, at.gram);
     at.g += lambda_ * theta;
     if (!aged.empty()) at.g += aged.b + aged.Q * theta;
     if (!at.g.allFinite()) throw numerical_error("dpb::discounted_mle: the gradient of eq. (5) is not finite");
@@ -317,7 +319,8 @@ class discounted_mle {
   template <class X>
   void full_hessian(const X& x, const typename workspace::point& at, Eigen::MatrixXd& weighted,
                     const aged_answer_model& aged, Eigen::MatrixXd& out) const {
-    detail::weighted_gram(x, at.h, weighted, out);
+    if (at.has_gram) out = at.gram;
+    else detail::weighted_gram(x, at.h, weighted, out);
     out.diagonal().array() += lambda_;
     if (!aged.empty()) out += aged.Q;
   }

@@ -2,6 +2,8 @@
 /// \file
 /// `dpb::logistic_link`: the paper's link, μ(x) = 1 / (1 + e^{−x}), eq. (3).
 
+#include <dpb/detail/avx2.hpp>
+
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -43,6 +45,14 @@ struct logistic_link {
   static void mean_and_slope(const Eigen::ArrayBase<Derived>& z, Eigen::ArrayXd& mean, Eigen::ArrayXd& slope) {
     slope.resize(z.size());
     for (Eigen::Index s = 0; s < z.size(); ++s) slope(s) = std::exp(-std::abs(z(s)));  // e^{−|z|}
+#ifdef DPB_AVX2_DISPATCH
+    if constexpr (requires { z.derived().data(); z.derived().innerStride(); }) {
+      if (z.derived().innerStride() == 1 && detail::use_avx2()) {
+        mean.resize(z.size());
+        return finish_avx2(z.derived().data(), z.size(), mean.data(), slope.data());
+      }
+    }
+#endif
     mean = (z >= 0.0).select(1.0, slope) / (1.0 + slope);
     slope /= (1.0 + slope).square();
   }
@@ -51,6 +61,27 @@ struct logistic_link {
   static Eigen::ArrayXd potential(const Eigen::ArrayBase<Derived>& z) {
     return z.max(0.0) + (-z.abs()).exp().log1p();
   }
+#ifdef DPB_AVX2_DISPATCH
+  /// The batch `mean_and_slope` after its exponentials (e = e^{−|z|} in `slope`) on four entries
+  /// at a time: mean = (z ≥ 0 ? 1 : e) / (1 + e), slope = e / ((1 + e)(1 + e)), the operations
+  /// of the portable expressions, so the same bits.
+  __attribute__((target("avx2"))) static void finish_avx2(const double* z, Eigen::Index n, double* mean,
+                                                          double* slope) {
+    Eigen::Index s = 0;
+    const __m256d one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();
+    for (; s + 4 <= n; s += 4) {
+      const __m256d e = _mm256_loadu_pd(slope + s), d = _mm256_add_pd(one, e);
+      const __m256d top = _mm256_blendv_pd(e, one, _mm256_cmp_pd(_mm256_loadu_pd(z + s), zero, _CMP_GE_OQ));
+      _mm256_storeu_pd(mean + s, _mm256_div_pd(top, d));
+      _mm256_storeu_pd(slope + s, _mm256_div_pd(e, _mm256_mul_pd(d, d)));
+    }
+    for (; s < n; ++s) {
+      const double e = slope[s], d = 1.0 + e;
+      mean[s] = (z[s] >= 0.0 ? 1.0 : e) / d;
+      slope[s] = e / (d * d);
+    }
+  }
+#endif
   /// inf_{|x| ≤ r} μ̇(x) = μ̇(r): c_μ of Definition 1 with r = S·D.
   static double min_slope(double r) noexcept { return slope(r); }
 };

@@ -99,7 +99,7 @@ inline void information_scores_portable(Eigen::Index d, Eigen::Index samples, co
   }
 }
 
-#ifdef DPB_TILE_AVX2_DISPATCH
+#ifdef DPB_AVX2_DISPATCH
 /// `information_scores_portable` on 256-bit registers, for a build without AVX2 running on a
 /// processor with it: the same operations per lane, so bit-identical scores.
 __attribute__((target("avx2"))) inline void information_scores_avx2(Eigen::Index d, Eigen::Index samples,
@@ -116,8 +116,8 @@ __attribute__((target("avx2"))) inline void information_scores_avx2(Eigen::Index
 /// `information_scores_portable`, or its AVX2 twin when the build lacks AVX2 and the processor has it.
 inline void information_scores(Eigen::Index d, Eigen::Index samples, const double* w, const double* x,
                                Eigen::Index k, double* score) {
-#ifdef DPB_TILE_AVX2_DISPATCH
-  if (tiles_use_avx2()) return information_scores_avx2(d, samples, w, x, k, score);
+#ifdef DPB_AVX2_DISPATCH
+  if (use_avx2()) return information_scores_avx2(d, samples, w, x, k, score);
 #endif
   information_scores_portable(d, samples, w, x, k, score);
 }

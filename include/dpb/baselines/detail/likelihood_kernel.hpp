@@ -132,7 +132,7 @@ double sum_log_likelihood_portable(const answer_tiles& a, const double* w) {
   return sum_log_likelihood_tiles<Term, tile_packet, 0>(a, w);
 }
 
-#ifdef DPB_TILE_AVX2_DISPATCH
+#ifdef DPB_AVX2_DISPATCH
 /// `sum_log_likelihood_portable` on 256-bit registers, for a build without AVX2 running on a
 /// processor with it: the same operations per lane, so bit-identical sums.
 template <margin_term Term>
@@ -143,11 +143,11 @@ __attribute__((target("avx2"))) double sum_log_likelihood_avx2(const answer_tile
 #endif
 
 /// Σ_i log ℓ(ψ_iᵀw): the portable kernel, or its AVX2 twin when the build lacks AVX2 and the
-/// processor has it (`tiles_use_avx2()` says which).
+/// processor has it (`use_avx2()` says which).
 template <margin_term Term>
 double sum_log_likelihood(const answer_tiles& a, const double* w) {
-#ifdef DPB_TILE_AVX2_DISPATCH
-  if (tiles_use_avx2()) return sum_log_likelihood_avx2<Term>(a, w);
+#ifdef DPB_AVX2_DISPATCH
+  if (use_avx2()) return sum_log_likelihood_avx2<Term>(a, w);
 #endif
   return sum_log_likelihood_portable<Term>(a, w);
 }

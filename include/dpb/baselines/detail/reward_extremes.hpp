@@ -112,7 +112,7 @@ inline void reward_extremes_portable(Eigen::Index d, Eigen::Index samples, const
   else reward_extremes_tiles<tile_packet, 0>(d, samples, w, phi, n, out);
 }
 
-#ifdef DPB_TILE_AVX2_DISPATCH
+#ifdef DPB_AVX2_DISPATCH
 /// `reward_extremes_portable` on 256-bit registers, for a build without AVX2 running on a
 /// processor with it: the same operations per lane, so the same extremes.
 __attribute__((target("avx2"))) inline void reward_extremes_avx2(Eigen::Index d, Eigen::Index samples,
@@ -124,11 +124,11 @@ __attribute__((target("avx2"))) inline void reward_extremes_avx2(Eigen::Index d,
 #endif
 
 /// The extremes of every sample's rewards: the portable kernel, or its AVX2 twin when the build
-/// lacks AVX2 and the processor has it (`tiles_use_avx2()` says which).
+/// lacks AVX2 and the processor has it (`use_avx2()` says which).
 inline void reward_extremes(Eigen::Index d, Eigen::Index samples, const double* w, const double* phi, Eigen::Index n,
                             std::vector<reward_extreme>& out) {
-#ifdef DPB_TILE_AVX2_DISPATCH
-  if (tiles_use_avx2()) return reward_extremes_avx2(d, samples, w, phi, n, out);
+#ifdef DPB_AVX2_DISPATCH
+  if (use_avx2()) return reward_extremes_avx2(d, samples, w, phi, n, out);
 #endif
   reward_extremes_portable(d, samples, w, phi, n, out);
 }

@@ -8,9 +8,10 @@
 /// lanes whatever the packet width (four packets of two doubles with SSE2, two of four with
 /// AVX2), so a kernel compiled for SSE2 and its twin compiled with `target("avx2")` (which does
 /// not enable fused multiply-add) round identically: the twin is chosen at run time by
-/// `tiles_use_avx2()` with bit-identical results.
+/// `use_avx2()` with bit-identical results.
 
 #include <dpb/baselines/detail/packet_exp.hpp>
+#include <dpb/detail/avx2.hpp>
 
 #include <Eigen/Core>
 
@@ -41,20 +42,9 @@ typedef double tile_packet __attribute__((vector_size(16)));
 using tile_packet = double;
 #endif
 
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX2__)
-/// The kernels have AVX2 twins, chosen at run time: a build without AVX2 on x86-64 GCC/Clang.
-#define DPB_TILE_AVX2_DISPATCH 1
-/// Four doubles in one AVX register: the packet of the AVX2 twins.
-typedef double tile_packet_avx2 __attribute__((vector_size(32)));
-
-/// Whether the kernels take their AVX2 twins on this processor.
-inline bool tiles_use_avx2() {
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  return avx2;
-}
-#else
-/// Whether the kernels take AVX2 twins: never in a build that has no dispatch.
-inline bool tiles_use_avx2() { return false; }
+#ifdef DPB_AVX2_DISPATCH
+/// The packet of the AVX2 twins.
+using tile_packet_avx2 = avx2_v4;
 #endif
 
 /// Columns [j0, j0 + tile_lanes) of x (d×n, column-major) into xt (d × tile_lanes, lanes

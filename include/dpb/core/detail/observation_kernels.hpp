@@ -1,9 +1,13 @@
 #pragma once
 /// \file
 /// The passes of eq. (5) over the observations (d×n, one per column): margins Xᵀθ, the weighted
-/// norms Σ w‖X‖, the gradient's data part X c and the Hessian's X diag(h) Xᵀ. For a contiguous
+/// norms Σ w‖X‖, the gradient's data part X c and the Hessian's X diag(h) Xᵀ (with X c in one loop
+/// for a packed block). For a contiguous
 /// block with 2 ≤ d ≤ 8 (the bandit's history) each is one loop over the observations with the
-/// d-vector in registers; otherwise an Eigen matrix product.
+/// d-vector in registers; otherwise an Eigen matrix product. For d = 4 each loop has an AVX2 twin
+/// (dpb/detail/avx2.hpp) with the portable loop's operations in the same order, so the same bits.
+
+#include <dpb/detail/avx2.hpp>
 
 #include <Eigen/Core>
 
@@ -36,6 +40,61 @@ bool with_packed_dim(const X& x, F&& f) {
   }
 }
 
+#ifdef DPB_AVX2_DISPATCH
+/// z_s = Σ_i p_si t_i for n four-dimensional observations at p, four at a time (transposed in
+/// registers), summed from 0 in the order i = 0 … 3 as the portable loop does.
+__attribute__((target("avx2"))) inline void margins4_avx2(const double* p, Eigen::Index n, const double* t,
+                                                           double* z) {
+  Eigen::Index s = 0;
+  for (; s + 4 <= n; s += 4, p += 16) {
+    avx2_v4 rows[4];
+    transpose4_avx2(p, rows);
+    avx2_v4 a = avx2_v4{} + rows[0] * t[0];
+    a += rows[1] * t[1];
+    a += rows[2] * t[2];
+    a += rows[3] * t[3];
+    _mm256_storeu_pd(z + s, a);
+  }
+  for (; s < n; ++s, p += 4) {
+    double a = 0.0;
+    for (int i = 0; i < 4; ++i) a += p[i] * t[i];
+    z[s] = a;
+  }
+}
+
+/// g = Σ_s c_s X_s and H = Σ_s (h_s X_s) X_sᵀ for four-dimensional observations in one loop,
+/// each sum from 0 one observation per step: column j of H gains (h_s X_s) x_sj.
+__attribute__((target("avx2"))) inline void combine_gram4_avx2(const double* p, Eigen::Index n, const double* c,
+                                                                const double* h, double* g, double* gram) {
+  avx2_v4 a = {}, a0 = {}, a1 = {}, a2 = {}, a3 = {};
+  for (Eigen::Index s = 0; s < n; ++s, p += 4) {
+    const avx2_v4 xs = _mm256_loadu_pd(p);
+    a += c[s] * xs;
+    const avx2_v4 u = h[s] * xs;
+    a0 += u * p[0];
+    a1 += u * p[1];
+    a2 += u * p[2];
+    a3 += u * p[3];
+  }
+  _mm256_storeu_pd(g, a);
+  _mm256_storeu_pd(gram, a0);
+  _mm256_storeu_pd(gram + 4, a1);
+  _mm256_storeu_pd(gram + 8, a2);
+  _mm256_storeu_pd(gram + 12, a3);
+}
+#endif
+
+/// z_s = Σ_i p_si t_i for n observations of dimension Dim stored one after another at p, each
+/// sum from 0 in the order i = 0 … Dim − 1.
+template <int Dim>
+void margins_portable(const double* p, Eigen::Index n, const double* t, double* z) {
+  for (Eigen::Index s = 0; s < n; ++s, p += Dim) {
+    double a = 0.0;
+    for (int i = 0; i < Dim; ++i) a += p[i] * t[i];
+    z[s] = a;
+  }
+}
+
 /// z = Xᵀθ (a general matrix–vector product pays per column for d = 4).
 template <class X>
 void margins(const X& x, const Eigen::VectorXd& theta, Eigen::VectorXd& z) {
@@ -44,12 +103,10 @@ void margins(const X& x, const Eigen::VectorXd& theta, Eigen::VectorXd& z) {
     constexpr int Dim = decltype(dim)::value;
     double t[Dim];
     for (int i = 0; i < Dim; ++i) t[i] = theta(i);
-    const double* p = x.data();
-    for (Eigen::Index s = 0; s < x.cols(); ++s, p += Dim) {
-      double a = 0.0;
-      for (int i = 0; i < Dim; ++i) a += p[i] * t[i];
-      z(s) = a;
-    }
+#ifdef DPB_AVX2_DISPATCH
+    if (Dim == 4 && use_avx2()) return margins4_avx2(x.data(), x.cols(), t, z.data());
+#endif
+    margins_portable<Dim>(x.data(), x.cols(), t, z.data());
   });
   if (!packed) z.noalias() = x.transpose() * theta;
 }
@@ -68,41 +125,49 @@ double weighted_norms(const X& x, const W& w, Eigen::ArrayXd& norms) {
   return (norms * w.array()).sum();
 }
 
-/// g = X c.
+/// g = Σ_s c_s X_s and H = Σ_s (h_s X_s) X_sᵀ (column-major) for n observations of dimension
+/// Dim stored one after another at p, in one loop, each sum from 0 one observation per step.
+template <int Dim>
+void combine_gram_portable(const double* p, Eigen::Index n, const double* c, const double* h, double* g,
+                           double* gram) {
+  using vector = Eigen::Matrix<double, Dim, 1>;
+  vector a = vector::Zero();
+  Eigen::Matrix<double, Dim, Dim> H = Eigen::Matrix<double, Dim, Dim>::Zero();
+  for (Eigen::Index s = 0; s < n; ++s, p += Dim) {
+    const auto xs = vector::Map(p);
+    a.noalias() += c[s] * xs;
+    H.noalias() += (h[s] * xs) * xs.transpose();
+  }
+  // element by element: GCC 12 misreads Eigen's packet copy of a small fixed-size object
+  for (int i = 0; i < Dim; ++i) g[i] = a(i);
+  for (int j = 0; j < Dim; ++j)
+    for (int i = 0; i < Dim; ++i) gram[j * Dim + i] = H(i, j);
+}
+
+/// g = X c, and for a packed block H = X diag(h) Xᵀ in the same loop (then true; otherwise
+/// false, H untouched: `weighted_gram` computes it when it is needed).
 template <class X>
-void combine(const X& x, const Eigen::ArrayXd& c, Eigen::VectorXd& g) {
+bool combine_and_gram(const X& x, const Eigen::ArrayXd& c, const Eigen::ArrayXd& h, Eigen::VectorXd& g,
+                      Eigen::MatrixXd& gram) {
   g.resize(x.rows());
   const bool packed = with_packed_dim(x, [&](auto dim) {
     constexpr int Dim = decltype(dim)::value;
-    Eigen::Matrix<double, Dim, 1> a = Eigen::Matrix<double, Dim, 1>::Zero();
-    const double* p = x.data();
-    for (Eigen::Index s = 0; s < x.cols(); ++s, p += Dim) a.noalias() += c(s) * Eigen::Matrix<double, Dim, 1>::Map(p);
-    for (int i = 0; i < Dim; ++i) g(i) = a(i);  // element by element: GCC 12 misreads Eigen's packet copy of a small fixed-size object
+    gram.resize(Dim, Dim);
+#ifdef DPB_AVX2_DISPATCH
+    if (Dim == 4 && use_avx2()) return combine_gram4_avx2(x.data(), x.cols(), c.data(), h.data(), g.data(), gram.data());
+#endif
+    combine_gram_portable<Dim>(x.data(), x.cols(), c.data(), h.data(), g.data(), gram.data());
   });
   if (!packed) g.noalias() = x * c.matrix();
+  return packed;
 }
 
-/// H = X diag(h) Xᵀ: a fixed-size d×d sum of outer products in registers, or a matrix product
-/// (`weighted` is its scratch).
+/// H = X diag(h) Xᵀ by a matrix product (`weighted` is its scratch): for the blocks that
+/// `combine_and_gram` does not pack.
 template <class X>
 void weighted_gram(const X& x, const Eigen::ArrayXd& h, Eigen::MatrixXd& weighted, Eigen::MatrixXd& out) {
-  out.resize(x.rows(), x.rows());
-  const bool packed = with_packed_dim(x, [&](auto dim) {
-    constexpr int Dim = decltype(dim)::value;
-    using vector = Eigen::Matrix<double, Dim, 1>;
-    Eigen::Matrix<double, Dim, Dim> a = Eigen::Matrix<double, Dim, Dim>::Zero();
-    const double* p = x.data();
-    for (Eigen::Index s = 0; s < x.cols(); ++s, p += Dim) {
-      const auto xs = vector::Map(p);
-      a.noalias() += (h(s) * xs) * xs.transpose();
-    }
-    for (int j = 0; j < Dim; ++j)
-      for (int i = 0; i < Dim; ++i) out(i, j) = a(i, j);
-  });
-  if (!packed) {
-    weighted = x * h.matrix().asDiagonal();
-    out.noalias() = weighted * x.transpose();
-  }
+  weighted = x * h.matrix().asDiagonal();
+  out.noalias() = weighted * x.transpose();
 }
 
 }  // namespace dpb::detail

@@ -3,12 +3,11 @@
 /// The tile kernels of eq. (4): |Xᵀθ̂| and ‖X‖²_{V⁻¹} for eight candidates at a time, portable
 /// (vectorised by Eigen) and an AVX2 twin chosen at run time with bit-identical results.
 
+#include <dpb/detail/avx2.hpp>
+
 #include <Eigen/Core>
 
 #include <cstddef>
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX2__)
-#include <immintrin.h>
-#endif
 #include <memory>
 #include <vector>
 
@@ -60,23 +59,8 @@ double ucb_scan_portable(Eigen::Index d, const double* x, Eigen::Index tiles, co
   return guard.sum();
 }
 
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX2__)
-#define DPB_UCB_AVX2_DISPATCH 1
-/// Four doubles in one AVX register (GCC/Clang vector extension).
-typedef double ucb_v4 __attribute__((vector_size(32)));
-
-/// Coordinate i of the four four-dimensional candidates stored one after another at x, in
-/// rows[i]: the 4×4 block transposed in registers.
-__attribute__((target("avx2"), always_inline)) inline void ucb_transpose4_avx2(const double* x, ucb_v4* rows) {
-  const __m256d c0 = _mm256_loadu_pd(x), c1 = _mm256_loadu_pd(x + 4), c2 = _mm256_loadu_pd(x + 8),
-                c3 = _mm256_loadu_pd(x + 12);
-  const __m256d lo01 = _mm256_unpacklo_pd(c0, c1), hi01 = _mm256_unpackhi_pd(c0, c1);  // x0 x0 x2 x2, x1 x1 x3 x3
-  const __m256d lo23 = _mm256_unpacklo_pd(c2, c3), hi23 = _mm256_unpackhi_pd(c2, c3);
-  rows[0] = _mm256_permute2f128_pd(lo01, lo23, 0x20);
-  rows[1] = _mm256_permute2f128_pd(hi01, hi23, 0x20);
-  rows[2] = _mm256_permute2f128_pd(lo01, lo23, 0x31);
-  rows[3] = _mm256_permute2f128_pd(hi01, hi23, 0x31);
-}
+#ifdef DPB_AVX2_DISPATCH
+using ucb_v4 = avx2_v4;
 
 /// Coordinate i of the tile's lanes first … first + 3: from the transposed rows for d = 4, else
 /// gathered with stride d.
@@ -108,8 +92,8 @@ __attribute__((target("avx2"))) double ucb_scan_avx2(Eigen::Index d, const doubl
   for (Eigen::Index t = 0; t < tiles; ++t, x += ucb_lanes * d) {
     ucb_v4 rows[Dim == 4 ? 8 : 1];  // d = 4: coordinate i of lanes 0–3 in rows[i], of lanes 4–7 in rows[4 + i]
     if constexpr (Dim == 4) {
-      ucb_transpose4_avx2(x, rows);
-      ucb_transpose4_avx2(x + 16, rows + 4);
+      transpose4_avx2(x, rows);
+      transpose4_avx2(x + 16, rows + 4);
     }
     // coordinate 0 first: the sums start at their first terms, as in the portable kernel
     ucb_v4 a0 = ucb_coordinate_avx2<Dim>(x, d, rows, 0, 0), a1 = ucb_coordinate_avx2<Dim>(x, d, rows, 0, 4);
@@ -155,22 +139,12 @@ __attribute__((target("avx2"))) double ucb_scan_avx2(Eigen::Index d, const doubl
 }
 #endif
 
-/// Whether `ucb_scan` takes the AVX2 twin: the build lacks AVX2 and the processor has it.
-inline bool ucb_use_avx2() {
-#ifdef DPB_UCB_AVX2_DISPATCH
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  return avx2;
-#else
-  return false;
-#endif
-}
-
 /// `ucb_scan_portable`, or its AVX2 twin when the build lacks AVX2 and the processor has it.
 template <int Dim, class Contend>
 double ucb_scan(Eigen::Index d, const double* x, Eigen::Index tiles, const double* lower, const double* inv_diag,
                 const double* theta, double alpha2, double& tau, Contend&& contend) {
-#ifdef DPB_UCB_AVX2_DISPATCH
-  if (ucb_use_avx2()) return ucb_scan_avx2<Dim>(d, x, tiles, lower, inv_diag, theta, alpha2, tau, contend);
+#ifdef DPB_AVX2_DISPATCH
+  if (use_avx2()) return ucb_scan_avx2<Dim>(d, x, tiles, lower, inv_diag, theta, alpha2, tau, contend);
 #endif
   return ucb_scan_portable<Dim>(d, x, tiles, lower, inv_diag, theta, alpha2, tau, contend);
 }
