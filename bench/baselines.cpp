@@ -116,7 +116,7 @@ void information_kernel(benchmark::State& state) {
       dpb::detail::information_scores_portable(d, w.cols(), w.data(), x.data(), x.cols(), score.data());
     benchmark::DoNotOptimize(score.data());
   }
-  state.SetLabel(dispatched && dpb::detail::tiles_use_avx2() ? "avx2 twin" : "build's own");
+  state.SetLabel(dispatched && dpb::detail::use_avx2() ? "avx2 twin" : "build's own");
   state.SetItemsProcessed(state.iterations() * x.cols() * w.cols());
 }
 
