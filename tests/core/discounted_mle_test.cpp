@@ -101,7 +101,7 @@ TEST_CASE("eq. (5) passes: the AVX2 twins give the portable loops' bits", "[core
   for (const Eigen::Index n : {917, 7, 1, 0}) {  // four at a time and the rest one by one
     Eigen::MatrixXd x(4, n);
     for (auto& v : x.reshaped()) v = 2.0 * normal(rng);
-    if (n > 2) x.col(1).setZero();  // −0 products with the negative θ_0 below
+    if (n > 2) x.col(1).setZero();  // a zero observation
     Eigen::ArrayXd c(n), h(n);
     for (auto& v : c) v = normal(rng);
     for (auto& v : h) v = std::abs(normal(rng));
@@ -120,12 +120,12 @@ TEST_CASE("eq. (5) passes: the AVX2 twins give the portable loops' bits", "[core
     // and against the formulas, to rounding
     if (n > 0) {
       const Eigen::Vector4d theta(t[0], t[1], t[2], t[3]);
-      for (Eigen::Index s = 0; s < n; ++s) CHECK(z_avx2[std::size_t(s)] == Approx(x.col(s).dot(theta)).margin(1e-14));
+      for (Eigen::Index s = 0; s < n; ++s) CHECK(z_avx2[std::size_t(s)] == Approx(x.col(s).dot(theta)).epsilon(1e-12).margin(1e-14));
       const Eigen::Vector4d g = x * c.matrix();
       const Eigen::Matrix4d gram = x * h.matrix().asDiagonal() * x.transpose();
       for (int i = 0; i < 4; ++i) {
-        CHECK(g_avx2[i] == Approx(g(i)).margin(1e-11));
-        for (int j = 0; j < 4; ++j) CHECK(gram_avx2[j * 4 + i] == Approx(gram(i, j)).margin(1e-11));
+        CHECK(g_avx2[i] == Approx(g(i)).epsilon(1e-12).margin(1e-11));
+        for (int j = 0; j < 4; ++j) CHECK(gram_avx2[j * 4 + i] == Approx(gram(i, j)).epsilon(1e-12).margin(1e-11));
       }
     }
   }

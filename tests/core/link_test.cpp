@@ -121,7 +121,7 @@ TEST_CASE("logistic link: the batch mean and slope equal the scalar ones bit for
   if (dpb::detail::use_avx2()) {
     Eigen::ArrayXd m2(z.size()), s2(z.size());
     for (Eigen::Index s = 0; s < z.size(); ++s) s2(s) = std::exp(-std::abs(z(s)));
-    dpb::logistic_link::finish_avx2(z.data(), z.size(), m2.data(), s2.data());
+    dpb::detail::logistic_finish_avx2(z.data(), z.size(), m2.data(), s2.data());
     const Eigen::ArrayXd e = (-z.abs()).unaryExpr([](double v) { return std::exp(v); });
     const Eigen::ArrayXd m1 = (z >= 0.0).select(1.0, e) / (1.0 + e), s1 = e / (1.0 + e).square();
     CHECK(std::memcmp(m1.data(), m2.data(), std::size_t(z.size()) * sizeof(double)) == 0);  // NaN in the same places

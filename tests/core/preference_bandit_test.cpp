@@ -414,9 +414,15 @@ TEST_CASE("bandit: the AVX2 twin of eq. (4)'s tile kernel gives the portable ker
     }
     Eigen::VectorXd theta = random_unit(rng, d);
     theta(0) = -std::abs(theta(0));
-    // τ = −∞ makes every tile contend, so every lane's e and q is recorded; then a τ that
-    // passes over most tiles, recording which.
-    for (const double start_tau : {-std::numeric_limits<double>::infinity(), 2.5}) {
+    // τ = −∞ makes every tile contend, so every lane's e and q is recorded; then τ = the median
+    // of the tiles' best scores, so about half the tiles are passed over, recording which contend.
+    std::vector<double> best(tiles, -std::numeric_limits<double>::infinity());
+    for (Eigen::Index j = 0; j < x.cols(); ++j) {
+      const double s = std::abs(x.col(j).dot(theta)) + 0.7 * l.triangularView<Eigen::Lower>().solve(x.col(j)).norm();
+      best[std::size_t(j / dpb::detail::ucb_lanes)] = std::max(best[std::size_t(j / dpb::detail::ucb_lanes)], s);
+    }
+    std::nth_element(best.begin(), best.begin() + tiles / 2, best.end());
+    for (const double start_tau : {-std::numeric_limits<double>::infinity(), best[tiles / 2]}) {
       auto run = [&](auto&& scan) {
         std::vector<double> seen;
         double tau = start_tau;
@@ -432,16 +438,18 @@ TEST_CASE("bandit: the AVX2 twin of eq. (4)'s tile kernel gives the portable ker
       const auto each = [&](auto dim) {
         constexpr int Dim = decltype(dim)::value;
         const auto portable = run([&](const double* p, double& tau, auto&& contend) {
-          return dpb::detail::ucb_scan_portable<Dim>(d, p, tiles, lower.data(), inv_diag.data(), theta.data(), 0.7,
-                                                     tau, contend);
+          return dpb::detail::ucb_scan_portable<Dim>(d, p, tiles, lower.data(), inv_diag.data(), theta.data(),
+                                                     0.7 * 0.7, tau, contend);
         });
         const auto avx2 = run([&](const double* p, double& tau, auto&& contend) {
-          return dpb::detail::ucb_scan_avx2<Dim>(d, p, tiles, lower.data(), inv_diag.data(), theta.data(), 0.7, tau,
-                                                 contend);
+          return dpb::detail::ucb_scan_avx2<Dim>(d, p, tiles, lower.data(), inv_diag.data(), theta.data(), 0.7 * 0.7,
+                                                 tau, contend);
         });
         CAPTURE(d, Dim, start_tau, portable.size());
         REQUIRE(portable.size() == avx2.size());
-        REQUIRE(portable.size() > 1);
+        const auto contended = (portable.size() - 1) / (1 + 2 * dpb::detail::ucb_lanes);
+        if (std::isinf(start_tau)) REQUIRE(contended == tiles);
+        else REQUIRE((contended > 0 && contended < tiles));
         // every contending tile's index, e and q bit for bit; the guard Σ (e + q) only tells
         // finite from not, and its eight lanes are summed in another order
         CHECK(std::memcmp(portable.data(), avx2.data(), (portable.size() - 1) * sizeof(double)) == 0);

@@ -182,7 +182,7 @@ class discounted_mle {
   }
 
   /// The Hessian of eq. (5), X diag(w_s μ̇(X_sᵀθ)) Xᵀ + λI (+ Q of `aged`), at the point of the
-  /// last pass in `ws`.
+  /// last pass in `ws`; `x` must be that pass's observations (a packed pass kept X diag(h) Xᵀ).
   template <class X>
   Eigen::MatrixXd hessian(const X& x, workspace& ws, const aged_answer_model& aged = {}) const {
     Eigen::MatrixXd h;
@@ -301,6 +301,7 @@ class discounted_mle {
   template <class X, class R, class W>
   void evaluate(const X& x, const R& r, const W& w, const Eigen::VectorXd& theta, typename workspace::point& at,
                 const aged_answer_model& aged) const {
+    at.has_gram = false;
     detail::margins(x, theta, at.z);
     derivatives(at.z, r, w, at.c, at.h);
     at.has_gram = detail::combine_and_gram(x, at.c, at.h, at.g, at.gram);

@@ -12,6 +12,30 @@
 
 namespace dpb {
 
+#ifdef DPB_AVX2_DISPATCH
+namespace detail {
+/// `logistic_link`'s batch `mean_and_slope` after its exponentials (e = e^{−|z|} in `slope`), four
+/// entries at a time: mean = (z ≥ 0 ? 1 : e) / (1 + e), slope = e / ((1 + e)(1 + e)), the
+/// operations of the portable expressions, so the same bits.
+__attribute__((target("avx2"))) inline void logistic_finish_avx2(const double* z, Eigen::Index n, double* mean,
+                                                                 double* slope) {
+  Eigen::Index s = 0;
+  const __m256d one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();
+  for (; s + 4 <= n; s += 4) {
+    const __m256d e = _mm256_loadu_pd(slope + s), d = _mm256_add_pd(one, e);
+    const __m256d top = _mm256_blendv_pd(e, one, _mm256_cmp_pd(_mm256_loadu_pd(z + s), zero, _CMP_GE_OQ));
+    _mm256_storeu_pd(mean + s, _mm256_div_pd(top, d));
+    _mm256_storeu_pd(slope + s, _mm256_div_pd(e, _mm256_mul_pd(d, d)));
+  }
+  for (; s < n; ++s) {
+    const double e = slope[s], d = 1.0 + e;
+    mean[s] = (z[s] >= 0.0 ? 1.0 : e) / d;
+    slope[s] = e / (d * d);
+  }
+}
+}  // namespace detail
+#endif
+
 /// The logistic (Bradley–Terry) link of eq. (3). Every function is evaluated in a form that
 /// neither overflows nor loses the small tail: μ via e^{−|x|}, m(x) = ln(1 + eˣ) via log1p.
 /// Models `link_function`.
@@ -49,7 +73,7 @@ struct logistic_link {
     if constexpr (requires { z.derived().data(); z.derived().innerStride(); }) {
       if (z.derived().innerStride() == 1 && detail::use_avx2()) {
         mean.resize(z.size());
-        return finish_avx2(z.derived().data(), z.size(), mean.data(), slope.data());
+        return detail::logistic_finish_avx2(z.derived().data(), z.size(), mean.data(), slope.data());
       }
     }
 #endif
@@ -61,27 +85,6 @@ struct logistic_link {
   static Eigen::ArrayXd potential(const Eigen::ArrayBase<Derived>& z) {
     return z.max(0.0) + (-z.abs()).exp().log1p();
   }
-#ifdef DPB_AVX2_DISPATCH
-  /// The batch `mean_and_slope` after its exponentials (e = e^{−|z|} in `slope`) on four entries
-  /// at a time: mean = (z ≥ 0 ? 1 : e) / (1 + e), slope = e / ((1 + e)(1 + e)), the operations
-  /// of the portable expressions, so the same bits.
-  __attribute__((target("avx2"))) static void finish_avx2(const double* z, Eigen::Index n, double* mean,
-                                                          double* slope) {
-    Eigen::Index s = 0;
-    const __m256d one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();
-    for (; s + 4 <= n; s += 4) {
-      const __m256d e = _mm256_loadu_pd(slope + s), d = _mm256_add_pd(one, e);
-      const __m256d top = _mm256_blendv_pd(e, one, _mm256_cmp_pd(_mm256_loadu_pd(z + s), zero, _CMP_GE_OQ));
-      _mm256_storeu_pd(mean + s, _mm256_div_pd(top, d));
-      _mm256_storeu_pd(slope + s, _mm256_div_pd(e, _mm256_mul_pd(d, d)));
-    }
-    for (; s < n; ++s) {
-      const double e = slope[s], d = 1.0 + e;
-      mean[s] = (z[s] >= 0.0 ? 1.0 : e) / d;
-      slope[s] = e / (d * d);
-    }
-  }
-#endif
   /// inf_{|x| ≤ r} μ̇(x) = μ̇(r): c_μ of Definition 1 with r = S·D.
   static double min_slope(double r) noexcept { return slope(r); }
 };

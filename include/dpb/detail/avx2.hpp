@@ -1,11 +1,12 @@
 #pragma once
 /// \file
-/// Run-time AVX2 twins of the hot loops. A build without AVX2 on x86-64 GCC/Clang defines
-/// `DPB_AVX2_DISPATCH`; its kernels then have a twin compiled with `target("avx2")`, which does
-/// not enable fused multiply-add, so a twin that does the same operations in the same order in
-/// every lane rounds exactly as the portable kernel. `use_avx2()` chooses between them.
+/// Run-time AVX2 twins of the hot loops. A build for x86-64 GCC/Clang without AVX2 (and without
+/// fused multiply-add, which the portable loops could then contract) defines `DPB_AVX2_DISPATCH`;
+/// its kernels then have a twin compiled with `target("avx2")`, which does not enable fused
+/// multiply-add either, so a twin that does the same operations in the same order in every lane
+/// rounds exactly as the portable kernel. `use_avx2()` chooses between them.
 
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX2__)
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX2__) && !defined(__FMA__)
 #define DPB_AVX2_DISPATCH 1
 #include <immintrin.h>
 #endif

@@ -1,11 +1,11 @@
 #pragma once
 /// \file
 /// The passes of eq. (5) over the observations (d×n, one per column): margins Xᵀθ, the weighted
-/// norms Σ w‖X‖, the gradient's data part X c and the Hessian's X diag(h) Xᵀ (with X c in one loop
-/// for a packed block). For a contiguous
+/// norms Σ w‖X‖, the gradient's data part X c and the Hessian's X diag(h) Xᵀ. For a contiguous
 /// block with 2 ≤ d ≤ 8 (the bandit's history) each is one loop over the observations with the
-/// d-vector in registers; otherwise an Eigen matrix product. For d = 4 each loop has an AVX2 twin
-/// (dpb/detail/avx2.hpp) with the portable loop's operations in the same order, so the same bits.
+/// d-vector in registers, X c and X diag(h) Xᵀ in the same loop; otherwise an Eigen matrix
+/// product. For d = 4 the margins and the X c / X diag(h) Xᵀ loop have AVX2 twins
+/// (dpb/detail/avx2.hpp) with the portable loops' operations in the same order, so the same bits.
 
 #include <dpb/detail/avx2.hpp>
 
@@ -104,7 +104,9 @@ void margins(const X& x, const Eigen::VectorXd& theta, Eigen::VectorXd& z) {
     double t[Dim];
     for (int i = 0; i < Dim; ++i) t[i] = theta(i);
 #ifdef DPB_AVX2_DISPATCH
-    if (Dim == 4 && use_avx2()) return margins4_avx2(x.data(), x.cols(), t, z.data());
+    if constexpr (Dim == 4) {
+      if (use_avx2()) return margins4_avx2(x.data(), x.cols(), t, z.data());
+    }
 #endif
     margins_portable<Dim>(x.data(), x.cols(), t, z.data());
   });
@@ -154,7 +156,9 @@ bool combine_and_gram(const X& x, const Eigen::ArrayXd& c, const Eigen::ArrayXd&
     constexpr int Dim = decltype(dim)::value;
     gram.resize(Dim, Dim);
 #ifdef DPB_AVX2_DISPATCH
-    if (Dim == 4 && use_avx2()) return combine_gram4_avx2(x.data(), x.cols(), c.data(), h.data(), g.data(), gram.data());
+    if constexpr (Dim == 4) {
+      if (use_avx2()) return combine_gram4_avx2(x.data(), x.cols(), c.data(), h.data(), g.data(), gram.data());
+    }
 #endif
     combine_gram_portable<Dim>(x.data(), x.cols(), c.data(), h.data(), g.data(), gram.data());
   });

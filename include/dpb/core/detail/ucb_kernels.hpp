@@ -24,7 +24,8 @@ inline constexpr int ucb_lanes = 8;
 /// its diagonal. A tile where α√q < τ − |e| in every lane, tested in squares as α²q < r·|r| with
 /// r = τ − |e|, is passed over; for the others `contend(tile, e, q)` returns the new τ.
 /// Returns Σ (e + q), which is not finite if a candidate is not, even one passed over.
-/// Dim > 0 fixes d at compile time. Vectorised by Eigen for the instruction set compiled for.
+/// Requires d ≥ 1; Dim > 0 fixes d at compile time. Vectorised by Eigen for the instruction set
+/// compiled for.
 template <int Dim, class Contend>
 double ucb_scan_portable(Eigen::Index d, const double* x, Eigen::Index tiles, const double* lower,
                          const double* inv_diag, const double* theta, double alpha2, double& tau, Contend&& contend) {
@@ -51,7 +52,7 @@ double ucb_scan_portable(Eigen::Index d, const double* x, Eigen::Index tiles, co
     }
     guard += e + q;
     const lanes r = tau - e.abs();
-    if ((alpha2 * q - r * r.abs()).maxCoeff() < 0.0) continue;
+    if ((alpha2 * q - r * r.abs() < 0.0).all()) continue;  // a NaN lane contends, as in the twin
     lanes::Map(e_out) = e;
     lanes::Map(q_out) = q;
     tau = contend(t, e_out, q_out);
