@@ -52,7 +52,10 @@ double ucb_scan_portable(Eigen::Index d, const double* x, Eigen::Index tiles, co
     }
     guard += e + q;
     const lanes r = tau - e.abs();
-    if ((alpha2 * q - r * r.abs() < 0.0).all()) continue;  // a NaN lane contends, as in the twin
+    // A NaN lane may be passed over here (the maximum may drop it) where the twin lets it
+    // contend; either way the guard is not finite and the pool is refused, possibly naming
+    // another non-finite candidate. A NaN-aware test costs 9% at d = 4 in an AVX-512 build.
+    if ((alpha2 * q - r * r.abs()).maxCoeff() < 0.0) continue;
     lanes::Map(e_out) = e;
     lanes::Map(q_out) = q;
     tau = contend(t, e_out, q_out);
