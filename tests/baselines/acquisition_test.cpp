@@ -13,6 +13,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "../avx2_twin.hpp"
+
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -290,26 +292,20 @@ void check_twin_scores(Portable&& portable_scores, Avx2&& avx2_scores) {
 TEST_CASE("information kernel: the AVX2 twin's scores are bit-identical to the portable kernel's",
           "[baselines][acquisition][dispatch]") {
 #ifdef DPB_AVX2_DISPATCH
-  if (!dpb::detail::use_avx2()) {
-    WARN("this processor has no AVX2: only the portable kernel runs here");
-    return;
-  }
+  if (!dpb::test::avx2_twins_run()) return;
   check_twin_scores(dpb::detail::information_scores_portable, dpb::detail::information_scores_avx2);
 #else
-  SUCCEED("this build has no run-time AVX2 dispatch (it has AVX2 or is not x86-64 GCC/Clang)");
+  dpb::test::no_avx2_dispatch();
 #endif
 }
 
 TEST_CASE("volume kernel: the AVX2 twin's scores are bit-identical to the portable kernel's",
           "[baselines][acquisition][dispatch]") {
 #ifdef DPB_AVX2_DISPATCH
-  if (!dpb::detail::use_avx2()) {
-    WARN("this processor has no AVX2: only the portable kernel runs here");
-    return;
-  }
+  if (!dpb::test::avx2_twins_run()) return;
   check_twin_scores(dpb::detail::volume_scores_portable, dpb::detail::volume_scores_avx2);
 #else
-  SUCCEED("this build has no run-time AVX2 dispatch (it has AVX2 or is not x86-64 GCC/Clang)");
+  dpb::test::no_avx2_dispatch();
 #endif
 }
 
@@ -388,10 +384,7 @@ TEST_CASE("reward extremes: each sample's best (lowest index on ties) and worst 
 TEST_CASE("reward extremes: the AVX2 twin finds the same extremes as the portable kernel",
           "[baselines][acquisition][dispatch]") {
 #ifdef DPB_AVX2_DISPATCH
-  if (!dpb::detail::use_avx2()) {
-    WARN("this processor has no AVX2: only the portable kernel runs here");
-    return;
-  }
+  if (!dpb::test::avx2_twins_run()) return;
   std::mt19937_64 rng{Catch::rngSeed()};
   std::normal_distribution<double> normal;
   for (const auto& [d, n, m] : {std::tuple{4, 40000, 100}, std::tuple{1, 9, 1}, std::tuple{7, 61, 13}}) {
@@ -409,7 +402,7 @@ TEST_CASE("reward extremes: the AVX2 twin finds the same extremes as the portabl
     }
   }
 #else
-  SUCCEED("this build has no run-time AVX2 dispatch (it has AVX2 or is not x86-64 GCC/Clang)");
+  dpb::test::no_avx2_dispatch();
 #endif
 }
 

@@ -5,6 +5,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "../avx2_twin.hpp"
+
 #include <Eigen/Core>
 
 #include <cmath>
@@ -116,10 +118,7 @@ TEST_CASE("likelihood kernel: a NaN answer gives a NaN sum", "[baselines][likeli
 TEST_CASE("likelihood kernel: the AVX2 twin's sums are bit-identical to the portable kernel's",
           "[baselines][likelihood][dispatch]") {
 #ifdef DPB_AVX2_DISPATCH
-  if (!dpb::detail::use_avx2()) {
-    WARN("this processor has no AVX2: only the portable kernel runs here");
-    return;
-  }
+  if (!dpb::test::avx2_twins_run()) return;
   std::mt19937_64 rng{Catch::rngSeed()};
   std::normal_distribution<double> normal;
   for (const auto& [d, n] : {std::pair{4, 390}, std::pair{1, 5}, std::pair{7, 4200}}) {
@@ -143,6 +142,6 @@ TEST_CASE("likelihood kernel: the AVX2 twin's sums are bit-identical to the port
     }
   }
 #else
-  SUCCEED("this build has no run-time AVX2 dispatch (it has AVX2 or is not x86-64 GCC/Clang)");
+  dpb::test::no_avx2_dispatch();
 #endif
 }

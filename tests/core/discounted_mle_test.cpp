@@ -3,6 +3,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "../avx2_twin.hpp"
+
 #include <cstring>
 #include <random>
 #include <vector>
@@ -92,10 +94,7 @@ TEST_CASE("eq. (5) estimator: probit link, warm start gives the same solution", 
 
 TEST_CASE("eq. (5) passes: the AVX2 twins give the portable loops' bits", "[core][estimator][dispatch]") {
 #ifdef DPB_AVX2_DISPATCH
-  if (!dpb::detail::use_avx2()) {
-    WARN("this processor has no AVX2: only the portable loops run here");
-    return;
-  }
+  if (!dpb::test::avx2_twins_run()) return;
   std::mt19937_64 rng{Catch::rngSeed()};
   std::normal_distribution<double> normal;
   for (const Eigen::Index n : {917, 7, 1, 0}) {  // four at a time and the rest one by one
@@ -130,6 +129,6 @@ TEST_CASE("eq. (5) passes: the AVX2 twins give the portable loops' bits", "[core
     }
   }
 #else
-  SUCCEED("this build has no run-time AVX2 dispatch (it has AVX2 or is not x86-64 GCC/Clang)");
+  dpb::test::no_avx2_dispatch();
 #endif
 }

@@ -3,6 +3,8 @@
 #include <Eigen/LU>
 #include <catch2/catch.hpp>
 
+#include "../avx2_twin.hpp"
+
 #include <algorithm>
 #include <cstring>
 #include <limits>
@@ -391,10 +393,7 @@ TEST_CASE("bandit: with exact_answers at the horizon theta_hat is eq. (5) over t
 
 TEST_CASE("bandit: the AVX2 twin of eq. (4)'s tile kernel gives the portable kernel's bits", "[core][bandit][dispatch]") {
 #ifdef DPB_AVX2_DISPATCH
-  if (!dpb::detail::use_avx2()) {
-    WARN("this processor has no AVX2: only the portable kernel runs here");
-    return;
-  }
+  if (!dpb::test::avx2_twins_run()) return;
   std::mt19937_64 rng{Catch::rngSeed()};
   std::normal_distribution<double> normal;
   // d = 4 (transposed in registers), a generic d, one fixed at compile time; zero candidates
@@ -462,6 +461,6 @@ TEST_CASE("bandit: the AVX2 twin of eq. (4)'s tile kernel gives the portable ker
     }
   }
 #else
-  SUCCEED("this build has no run-time AVX2 dispatch (it has AVX2 or is not x86-64 GCC/Clang)");
+  dpb::test::no_avx2_dispatch();
 #endif
 }

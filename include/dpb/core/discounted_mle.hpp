@@ -133,8 +133,7 @@ class discounted_mle {
       Eigen::VectorXd z;       // Xᵀθ
       Eigen::ArrayXd c, h;     // w_s (μ(z_s) − R_s), w_s μ̇(z_s)
       Eigen::VectorXd g;       // the gradient of eq. (5)
-      Eigen::MatrixXd gram;    // X diag(h) Xᵀ when the pass computed it (has_gram)
-      bool has_gram = false;
+      Eigen::MatrixXd gram;    // X diag(h) Xᵀ, kept by a pass over a packed block
       double nu = 0.0;         // the KKT multiplier that fits g best (0 inside the ball)
       double residual = 0.0;   // ρ = ‖g + νθ‖
     };
@@ -301,10 +300,9 @@ class discounted_mle {
   template <class X, class R, class W>
   void evaluate(const X& x, const R& r, const W& w, const Eigen::VectorXd& theta, typename workspace::point& at,
                 const aged_answer_model& aged) const {
-    at.has_gram = false;
     detail::margins(x, theta, at.z);
     derivatives(at.z, r, w, at.c, at.h);
-    at.has_gram = detail::combine_and_gram(x, at.c, at.h, at.g, at.gram);
+    detail::combine_and_gram(x, at.c, at.h, at.g, at.gram);
     at.g += lambda_ * theta;
     if (!aged.empty()) at.g += aged.b + aged.Q * theta;
     if (!at.g.allFinite()) throw numerical_error("dpb::discounted_mle: the gradient of eq. (5) is not finite");
@@ -320,7 +318,7 @@ class discounted_mle {
   template <class X>
   void full_hessian(const X& x, const typename workspace::point& at, Eigen::MatrixXd& weighted,
                     const aged_answer_model& aged, Eigen::MatrixXd& out) const {
-    if (at.has_gram) out = at.gram;
+    if (detail::packed_dim(x) > 0) out = at.gram;  // the pass's loop formed it
     else detail::weighted_gram(x, at.h, weighted, out);
     out.diagonal().array() += lambda_;
     if (!aged.empty()) out += aged.Q;

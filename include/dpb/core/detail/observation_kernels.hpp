@@ -40,6 +40,17 @@ bool with_packed_dim(const X& x, F&& f) {
   }
 }
 
+/// z_s = Σ_i p_si t_i for n observations of dimension Dim stored one after another at p, each
+/// sum from 0 in the order i = 0 … Dim − 1.
+template <int Dim>
+void margins_portable(const double* p, Eigen::Index n, const double* t, double* z) {
+  for (Eigen::Index s = 0; s < n; ++s, p += Dim) {
+    double a = 0.0;
+    for (int i = 0; i < Dim; ++i) a += p[i] * t[i];
+    z[s] = a;
+  }
+}
+
 #ifdef DPB_AVX2_DISPATCH
 /// z_s = Σ_i p_si t_i for n four-dimensional observations at p, four at a time (transposed in
 /// registers), summed from 0 in the order i = 0 … 3 as the portable loop does.
@@ -55,11 +66,7 @@ __attribute__((target("avx2"))) inline void margins4_avx2(const double* p, Eigen
     a += rows[3] * t[3];
     _mm256_storeu_pd(z + s, a);
   }
-  for (; s < n; ++s, p += 4) {
-    double a = 0.0;
-    for (int i = 0; i < 4; ++i) a += p[i] * t[i];
-    z[s] = a;
-  }
+  margins_portable<4>(p, n - s, t, z + s);
 }
 
 /// g = Σ_s c_s X_s and H = Σ_s (h_s X_s) X_sᵀ for four-dimensional observations in one loop,
@@ -83,17 +90,6 @@ __attribute__((target("avx2"))) inline void combine_gram4_avx2(const double* p, 
   _mm256_storeu_pd(gram + 12, a3);
 }
 #endif
-
-/// z_s = Σ_i p_si t_i for n observations of dimension Dim stored one after another at p, each
-/// sum from 0 in the order i = 0 … Dim − 1.
-template <int Dim>
-void margins_portable(const double* p, Eigen::Index n, const double* t, double* z) {
-  for (Eigen::Index s = 0; s < n; ++s, p += Dim) {
-    double a = 0.0;
-    for (int i = 0; i < Dim; ++i) a += p[i] * t[i];
-    z[s] = a;
-  }
-}
 
 /// z = Xᵀθ (a general matrix–vector product pays per column for d = 4).
 template <class X>
@@ -146,10 +142,10 @@ void combine_gram_portable(const double* p, Eigen::Index n, const double* c, con
     for (int i = 0; i < Dim; ++i) gram[j * Dim + i] = H(i, j);
 }
 
-/// g = X c, and for a packed block H = X diag(h) Xᵀ in the same loop (then true; otherwise
-/// false, H untouched: `weighted_gram` computes it when it is needed).
+/// g = X c, and for a packed block (`packed_dim(x) > 0`) H = X diag(h) Xᵀ in the same loop;
+/// otherwise H is untouched and `weighted_gram` computes it when it is needed.
 template <class X>
-bool combine_and_gram(const X& x, const Eigen::ArrayXd& c, const Eigen::ArrayXd& h, Eigen::VectorXd& g,
+void combine_and_gram(const X& x, const Eigen::ArrayXd& c, const Eigen::ArrayXd& h, Eigen::VectorXd& g,
                       Eigen::MatrixXd& gram) {
   g.resize(x.rows());
   const bool packed = with_packed_dim(x, [&](auto dim) {
@@ -163,7 +159,6 @@ bool combine_and_gram(const X& x, const Eigen::ArrayXd& c, const Eigen::ArrayXd&
     combine_gram_portable<Dim>(x.data(), x.cols(), c.data(), h.data(), g.data(), gram.data());
   });
   if (!packed) g.noalias() = x * c.matrix();
-  return packed;
 }
 
 /// H = X diag(h) Xᵀ by a matrix product (`weighted` is its scratch): for the blocks that

@@ -64,16 +64,14 @@ double ucb_scan_portable(Eigen::Index d, const double* x, Eigen::Index tiles, co
 }
 
 #ifdef DPB_AVX2_DISPATCH
-using ucb_v4 = avx2_v4;
-
 /// Coordinate i of the tile's lanes first … first + 3: from the transposed rows for d = 4, else
 /// gathered with stride d.
 template <int Dim>
-__attribute__((target("avx2"), always_inline)) inline ucb_v4 ucb_coordinate_avx2(const double* x, Eigen::Index d,
-                                                                                  const ucb_v4* rows, Eigen::Index i,
+__attribute__((target("avx2"), always_inline)) inline avx2_v4 ucb_coordinate_avx2(const double* x, Eigen::Index d,
+                                                                                  const avx2_v4* rows, Eigen::Index i,
                                                                                   Eigen::Index first) {
   if constexpr (Dim == 4) return rows[first + i];
-  else return ucb_v4{x[first * d + i], x[(first + 1) * d + i], x[(first + 2) * d + i], x[(first + 3) * d + i]};
+  else return avx2_v4{x[first * d + i], x[(first + 1) * d + i], x[(first + 2) * d + i], x[(first + 3) * d + i]};
 }
 
 /// `ucb_scan_portable` for a build without AVX2 running on a processor with it: the same
@@ -85,26 +83,26 @@ __attribute__((target("avx2"))) double ucb_scan_avx2(Eigen::Index d, const doubl
                                                      const double* theta, double alpha2, double& tau,
                                                      Contend&& contend) {
   if constexpr (Dim > 0) d = Dim;
-  ucb_v4 fixed[Dim > 0 ? 2 * Dim : 1];
+  avx2_v4 fixed[Dim > 0 ? 2 * Dim : 1];
   std::vector<double> scratch(Dim > 0 ? 0 : std::size_t(8 * d + 4));  // L⁻¹X of a tile, 32-byte aligned below
   void* raw = scratch.data();
   std::size_t space = scratch.size() * sizeof(double);
-  ucb_v4* y = Dim > 0 ? fixed : static_cast<ucb_v4*>(std::align(32, std::size_t(8 * d) * sizeof(double), raw, space));
-  ucb_v4 guard0 = {}, guard1 = {};
+  avx2_v4* y = Dim > 0 ? fixed : static_cast<avx2_v4*>(std::align(32, std::size_t(8 * d) * sizeof(double), raw, space));
+  avx2_v4 guard0 = {}, guard1 = {};
   const __m256d sign = _mm256_set1_pd(-0.0), zero = _mm256_setzero_pd();
   alignas(64) double e_out[ucb_lanes], q_out[ucb_lanes];
   for (Eigen::Index t = 0; t < tiles; ++t, x += ucb_lanes * d) {
-    ucb_v4 rows[Dim == 4 ? 8 : 1];  // d = 4: coordinate i of lanes 0–3 in rows[i], of lanes 4–7 in rows[4 + i]
+    avx2_v4 rows[Dim == 4 ? 8 : 1];  // d = 4: coordinate i of lanes 0–3 in rows[i], of lanes 4–7 in rows[4 + i]
     if constexpr (Dim == 4) {
       transpose4_avx2(x, rows);
       transpose4_avx2(x + 16, rows + 4);
     }
     // coordinate 0 first: the sums start at their first terms, as in the portable kernel
-    ucb_v4 a0 = ucb_coordinate_avx2<Dim>(x, d, rows, 0, 0), a1 = ucb_coordinate_avx2<Dim>(x, d, rows, 0, 4);
-    ucb_v4 e0 = theta[0] * a0, e1 = theta[0] * a1;
+    avx2_v4 a0 = ucb_coordinate_avx2<Dim>(x, d, rows, 0, 0), a1 = ucb_coordinate_avx2<Dim>(x, d, rows, 0, 4);
+    avx2_v4 e0 = theta[0] * a0, e1 = theta[0] * a1;
     y[0] = a0 * inv_diag[0];
     y[1] = a1 * inv_diag[0];
-    ucb_v4 q0 = y[0] * y[0], q1 = y[1] * y[1];
+    avx2_v4 q0 = y[0] * y[0], q1 = y[1] * y[1];
     const double* li = lower;
     for (Eigen::Index i = 1; i < d; li += i, ++i) {
       a0 = ucb_coordinate_avx2<Dim>(x, d, rows, i, 0);
@@ -125,8 +123,8 @@ __attribute__((target("avx2"))) double ucb_scan_avx2(Eigen::Index d, const doubl
     guard0 += e0 + q0;
     guard1 += e1 + q1;
     // |v| by clearing the sign bit, as the portable kernel's abs(); the test reads the sign of m only
-    const ucb_v4 r0 = tau - _mm256_andnot_pd(sign, e0), r1 = tau - _mm256_andnot_pd(sign, e1);
-    const ucb_v4 m0 = alpha2 * q0 - r0 * _mm256_andnot_pd(sign, r0), m1 = alpha2 * q1 - r1 * _mm256_andnot_pd(sign, r1);
+    const avx2_v4 r0 = tau - _mm256_andnot_pd(sign, e0), r1 = tau - _mm256_andnot_pd(sign, e1);
+    const avx2_v4 m0 = alpha2 * q0 - r0 * _mm256_andnot_pd(sign, r0), m1 = alpha2 * q1 - r1 * _mm256_andnot_pd(sign, r1);
     if (_mm256_movemask_pd(_mm256_and_pd(_mm256_cmp_pd(m0, zero, _CMP_LT_OQ), _mm256_cmp_pd(m1, zero, _CMP_LT_OQ))) == 0xF)
       continue;
     for (int l = 0; l < 4; ++l) {
